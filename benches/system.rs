@@ -24,17 +24,21 @@ fn bench(c: &mut Criterion) {
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(10));
-    // (method, coupling, nonlinear worst case computed, recorded every n-th step)
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    // (method, coupling, nonlinear worst case computed, recorded every n-th step, threads)
     let cases = [
-        (Method::Gain, Coupling::Jacobi, true, 1),
-        (Method::Gain, Coupling::Jacobi, true, 10),
-        (Method::Gain, Coupling::GaussSeidel, true, 1),
-        (Method::Gain, Coupling::Jacobi, false, 1),
-        (Method::NonRedundant, Coupling::Jacobi, true, 1),
+        (Method::Gain, Coupling::Jacobi, true, 1, 1),
+        (Method::Gain, Coupling::Jacobi, true, 10, 1),
+        (Method::Gain, Coupling::Jacobi, true, 1, cores),
+        (Method::Gain, Coupling::Jacobi, true, 10, cores),
+        (Method::Gain, Coupling::GaussSeidel, true, 1, 1),
+        (Method::Gain, Coupling::Jacobi, false, 1, 1),
+        (Method::NonRedundant, Coupling::Jacobi, true, 1, 1),
     ];
-    for (method, coupling, compute_nonlinear, record_every) in cases {
+    for (method, coupling, compute_nonlinear, record_every, threads) in cases {
         let options = RobotOptions {
             compute_nonlinear,
+            threads,
             ..RobotOptions::new(method)
         };
         let system = robot_system(&fmus, &mut cache, &options).expect("building the system");
@@ -42,12 +46,13 @@ fn bench(c: &mut Criterion) {
             coupling,
             record: recorded(),
             record_every,
+            threads,
             ..MasterOptions::default()
         };
         let steps = (system.experiment.stop / system.experiment.step).round() as u64;
         group.throughput(Throughput::Elements(steps));
         let name = format!(
-            "{method} {coupling}{}, recorded every {}",
+            "{method} {coupling}{}, recorded every {}, {threads} thread{}",
             if compute_nonlinear {
                 ""
             } else {
@@ -57,12 +62,26 @@ fn bench(c: &mut Criterion) {
                 "step".to_string()
             } else {
                 format!("{record_every} steps")
-            }
+            },
+            if threads == 1 { "" } else { "s" },
         );
         group.bench_function(name, |b| {
             b.iter(|| simulate_system(&system, &mut cache, &master, |_, _| {}).unwrap())
         });
     }
+    // What a run costs besides its steps: instantiating and initializing the five FMUs
+    // (the manipulator optimises the pattern there) and one step.
+    let system = robot_system(&fmus, &mut cache, &RobotOptions::new(Method::Gain))
+        .expect("building the system");
+    let master = MasterOptions {
+        stop: Some(system.experiment.step),
+        record: recorded(),
+        ..MasterOptions::default()
+    };
+    group.throughput(Throughput::Elements(1));
+    group.bench_function("set-up and one step", |b| {
+        b.iter(|| simulate_system(&system, &mut cache, &master, |_, _| {}).unwrap())
+    });
     group.finish();
 }
 

@@ -524,3 +524,50 @@ fn recording_every_tenth_point_keeps_those_points_exactly() {
         }
     }
 }
+
+/// The parallel master makes the same calls with the same arguments on every instance as the
+/// serial one: any thread count gives the serial run bit for bit, at every recorded point and
+/// with a recording interval that does not divide the run.
+#[test]
+fn jacobi_on_several_threads_equals_the_serial_run_bit_for_bit() {
+    let full = run(Method::Gain, Coupling::Jacobi, DRIVE_INTERNAL_STEP);
+    let columns = full.names.len();
+    let mut cache = FmuCache::new();
+    let system = robot_system(fmus(), &mut cache, &RobotOptions::new(Method::Gain)).unwrap();
+    for (threads, every) in [(2, 1), (3, 7), (5, 1), (8, 13)] {
+        let master = MasterOptions {
+            record: recorded(),
+            record_every: every,
+            threads,
+            ..MasterOptions::default()
+        };
+        let mut reported = Vec::new();
+        let parallel =
+            simulate_system(&system, &mut cache, &master, |done, _| reported.push(done)).unwrap();
+        let last = full.times.len() - 1;
+        let expected: Vec<usize> = (0..=last)
+            .filter(|i| *i as u64 % every == 0 || *i == last)
+            .collect();
+        assert_eq!(parallel.times.len(), expected.len(), "{threads} threads");
+        assert_eq!(
+            reported.last(),
+            Some(&(last as u64)),
+            "progress reaches the end"
+        );
+        for (row, &i) in expected.iter().enumerate() {
+            assert_eq!(parallel.times[row].to_bits(), full.times[i].to_bits());
+            let got = &parallel.values[row * columns..(row + 1) * columns];
+            let want = &full.values[i * columns..(i + 1) * columns];
+            for (k, (g, w)) in got.iter().zip(want).enumerate() {
+                assert_eq!(
+                    g.to_bits(),
+                    w.to_bits(),
+                    "{threads} threads, every {every}: t = {}: {}",
+                    full.times[i],
+                    full.names[k]
+                );
+            }
+        }
+        assert!(parallel.terminated_at.is_none());
+    }
+}

@@ -42,6 +42,10 @@ pub struct DemoArgs {
     /// Coupling algorithm: jacobi or gauss-seidel.
     #[arg(long, default_value_t = Coupling::Jacobi)]
     pub coupling: Coupling,
+    /// Threads that step the components (Jacobi coupling only; the results do not depend on
+    /// it). Default: one per available core.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub threads: Option<u32>,
     /// FMI version of the FMUs co-simulated: 2 or 3.
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
     pub fmi: u8,
@@ -94,7 +98,7 @@ fn demo(args: &DemoArgs) -> Result<(), SystemError> {
         fmus.manipulator.display(),
         fmus.drive.display(),
         args.step,
-        args.coupling
+        args.coupling,
     );
 
     // Unpacking the FMUs and loading their libraries is set-up, not simulation: done before the
@@ -102,12 +106,17 @@ fn demo(args: &DemoArgs) -> Result<(), SystemError> {
     let mut cache = FmuCache::new();
     cache.open(&fmus.manipulator)?;
     cache.open(&fmus.drive)?;
+    let threads = args.threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, usize::from),
+        |n| n as usize,
+    );
     let mut runs: Vec<SystemRun> = Vec::new();
     let started = Instant::now();
     for method in METHODS {
         let options = RobotOptions {
             step: args.step,
             output_interval: args.output_interval,
+            threads,
             ..RobotOptions::new(method)
         };
         let mut progress: Option<ProgressBar> = None;
@@ -130,8 +139,9 @@ fn demo(args: &DemoArgs) -> Result<(), SystemError> {
     );
     println!();
     println!(
-        "{simulated:.2} s simulated in {elapsed:.2} s wall-clock ({:.0}x real time; packaging and unpacking the FMUs excluded)",
-        simulated / elapsed
+        "{simulated:.2} s simulated in {elapsed:.2} s wall-clock ({:.0}x real time, {threads} thread{}; packaging and unpacking the FMUs excluded)",
+        simulated / elapsed,
+        if threads == 1 { "" } else { "s" },
     );
 
     std::fs::create_dir_all(&args.out_dir).map_err(|source| SystemError::Io {

@@ -248,6 +248,17 @@ impl Recorder {
         Ok(r)
     }
 
+    /// The columns this recorder fills.
+    pub fn columns(&self) -> impl Iterator<Item = usize> + '_ {
+        self.real
+            .1
+            .iter()
+            .chain(&self.integer.1)
+            .chain(&self.boolean.1)
+            .copied()
+            .chain(self.other.iter().map(|(_, c)| *c))
+    }
+
     /// Appends one row of `width` values to `values`.
     fn record(&mut self, instance: &mut Instance, values: &mut Vec<f64>) -> Result<()> {
         let row = values.len();

@@ -62,6 +62,7 @@ pub fn run(
         coupling,
         record: robot::recorded(),
         record_every: options.record_every(),
+        threads: options.threads,
         ..MasterOptions::default()
     };
     let result = simulate_system(&system, cache, &master, progress)?;

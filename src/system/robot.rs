@@ -95,11 +95,13 @@ pub struct RobotOptions {
     pub drive_step: f64,
     /// Time between recorded points [s], rounded to whole communication steps (at least one).
     pub output_interval: f64,
+    /// Threads of the master ([`MasterOptions::threads`](crate::harness::master::MasterOptions)).
+    pub threads: usize,
 }
 
 impl RobotOptions {
     /// The demo's settings: 1 ms step, nonlinear worst case on, drives at
-    /// [`DRIVE_INTERNAL_STEP`], every step recorded.
+    /// [`DRIVE_INTERNAL_STEP`], every step recorded, one thread.
     pub fn new(method: Method) -> Self {
         Self {
             method,
@@ -107,6 +109,7 @@ impl RobotOptions {
             compute_nonlinear: true,
             drive_step: DRIVE_INTERNAL_STEP,
             output_interval: 0.0,
+            threads: 1,
         }
     }
 

@@ -1,46 +1,93 @@
-//! Moving connected values from outputs to inputs, batched per component pair.
+//! Moving connected values from outputs to inputs through a table of slots.
 //!
-//! For every destination component the plan knows its connected inputs and, per source component,
-//! which outputs feed them. A transfer reads the sources' current outputs into the pending inputs
-//! ([`Exchange::gather`]) and sets them on the destination only if one of them changed
-//! ([`Exchange::apply`]): an unchanged input is no new information, and setting it would make
-//! the FMU recompute its outputs for nothing.
+//! Every connected output has one slot (an output feeding several inputs has one slot for all).
+//! A component *publishes* its connected outputs with one `get` into their slots
+//! ([`Links::publish`]) and *applies* its connected inputs from the slots with one `set`
+//! ([`Links::apply`]), only if one of them changed: an unchanged input is no new information, and
+//! setting it would make the FMU recompute its outputs for nothing.
+//!
+//! The slots are atomics (read and written `Relaxed`), so the parallel master can share them
+//! between threads: its barrier orders the publications of a step before the applications that
+//! read them. There are two banks of slots, one per parity of the step, so that a thread can
+//! publish step `k + 1` while another still applies step `k`.
+
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::super::error::Result;
 use super::super::instance::Instance;
 use super::super::system::System;
 
-/// The outputs of one source component that feed one destination component.
-struct Source {
-    component: usize,
-    references: Vec<u32>,
-    buffer: Vec<f64>,
-    /// Where each value goes among the destination's inputs.
-    slots: Vec<usize>,
-}
-
-/// The connected inputs of one component.
+/// One component's connections: the outputs it publishes and the inputs it applies.
 #[derive(Default)]
-struct Inputs {
-    references: Vec<u32>,
-    /// The values last set on the FMU (`None` before the first transfer).
-    applied: Option<Vec<f64>>,
+pub(crate) struct Links {
+    outputs: Vec<u32>,
+    output_slots: Vec<usize>,
+    buffer: Vec<f64>,
+    inputs: Vec<u32>,
+    input_slots: Vec<usize>,
     pending: Vec<f64>,
-    sources: Vec<Source>,
+    /// The values last set on the FMU (`None` before the first application).
+    applied: Option<Vec<f64>>,
+    /// The components whose outputs feed this one, in system order.
+    sources: Vec<usize>,
 }
 
-/// The connection plan of a system, with its buffers.
+/// One bank of slots.
+pub(crate) type Bank = [AtomicU64];
+
+impl Links {
+    /// Reads the connected outputs of `instance` into their slots of `bank`.
+    pub fn publish(&mut self, instance: &mut Instance, bank: &Bank) -> Result<()> {
+        if self.outputs.is_empty() {
+            return Ok(());
+        }
+        instance.get_real(&self.outputs, &mut self.buffer)?;
+        for (&slot, value) in self.output_slots.iter().zip(&self.buffer) {
+            bank[slot].store(value.to_bits(), Ordering::Relaxed);
+        }
+        Ok(())
+    }
+
+    /// Sets the connected inputs of `instance` from `bank` if any differs from what it has;
+    /// returns whether it set them.
+    pub fn apply(&mut self, instance: &mut Instance, bank: &Bank) -> Result<bool> {
+        if self.inputs.is_empty() {
+            return Ok(false);
+        }
+        for (value, &slot) in self.pending.iter_mut().zip(&self.input_slots) {
+            *value = f64::from_bits(bank[slot].load(Ordering::Relaxed));
+        }
+        if self
+            .applied
+            .as_ref()
+            .is_some_and(|a| same_bits(a, &self.pending))
+        {
+            return Ok(false);
+        }
+        instance.set_real(&self.inputs, &self.pending)?;
+        match &mut self.applied {
+            Some(applied) => applied.copy_from_slice(&self.pending),
+            None => self.applied = Some(self.pending.clone()),
+        }
+        Ok(true)
+    }
+}
+
+/// The connection plan of a system, with its slots.
 pub(crate) struct Exchange {
-    inputs: Vec<Inputs>,
+    links: Vec<Links>,
+    slots: Box<[AtomicU64]>,
+    per_bank: usize,
 }
 
 impl Exchange {
     /// The plan for a validated system; `reference(component, variable)` resolves value
     /// references.
     pub fn new(system: &System, reference: impl Fn(usize, &str) -> Result<u32>) -> Result<Self> {
-        let mut inputs: Vec<Inputs> = (0..system.components.len())
-            .map(|_| Inputs::default())
+        let mut links: Vec<Links> = (0..system.components.len())
+            .map(|_| Links::default())
             .collect();
+        let mut slot_count = 0;
         for connection in &system.connections {
             let index = |name: &str| {
                 system
@@ -53,78 +100,90 @@ impl Exchange {
             );
             let source_vr = reference(from, &connection.from.variable)?;
             let target_vr = reference(to, &connection.to.variable)?;
-            let target = &mut inputs[to];
-            let slot = target.references.len();
-            target.references.push(target_vr);
-            target.pending.push(0.0);
-            let source = match target.sources.iter_mut().position(|s| s.component == from) {
-                Some(i) => &mut target.sources[i],
+            let source = &mut links[from];
+            let slot = match source.outputs.iter().position(|&vr| vr == source_vr) {
+                Some(i) => source.output_slots[i],
                 None => {
-                    target.sources.push(Source {
-                        component: from,
-                        references: Vec::new(),
-                        buffer: Vec::new(),
-                        slots: Vec::new(),
-                    });
-                    target.sources.last_mut().expect("just pushed")
+                    source.outputs.push(source_vr);
+                    source.output_slots.push(slot_count);
+                    source.buffer.push(0.0);
+                    slot_count += 1;
+                    slot_count - 1
                 }
             };
-            source.references.push(source_vr);
-            source.buffer.push(0.0);
-            source.slots.push(slot);
-        }
-        Ok(Self { inputs })
-    }
-
-    /// Reads the current outputs that feed component `c` into its pending inputs.
-    pub fn gather(&mut self, c: usize, instances: &mut [Instance]) -> Result<()> {
-        let inputs = &mut self.inputs[c];
-        for source in &mut inputs.sources {
-            instances[source.component].get_real(&source.references, &mut source.buffer)?;
-            for (&slot, &value) in source.slots.iter().zip(&source.buffer) {
-                inputs.pending[slot] = value;
+            let target = &mut links[to];
+            target.inputs.push(target_vr);
+            target.input_slots.push(slot);
+            target.pending.push(0.0);
+            if !target.sources.contains(&from) {
+                target.sources.push(from);
+                target.sources.sort_unstable();
             }
         }
-        Ok(())
+        let slots = (0..2 * slot_count).map(|_| AtomicU64::new(0)).collect();
+        Ok(Self {
+            links,
+            slots,
+            per_bank: slot_count,
+        })
     }
 
-    /// Sets component `c`'s pending inputs if any differs from what it has; returns whether it
-    /// set them.
-    pub fn apply(&mut self, c: usize, instances: &mut [Instance]) -> Result<bool> {
-        let inputs = &mut self.inputs[c];
-        if inputs.references.is_empty()
-            || inputs
-                .applied
-                .as_ref()
-                .is_some_and(|a| same_bits(a, &inputs.pending))
-        {
-            return Ok(false);
-        }
-        instances[c].set_real(&inputs.references, &inputs.pending)?;
-        match &mut inputs.applied {
-            Some(applied) => applied.copy_from_slice(&inputs.pending),
-            None => inputs.applied = Some(inputs.pending.clone()),
-        }
-        Ok(true)
+    /// Every component's links and the slots, for the parallel master.
+    pub fn parts(&mut self) -> (&mut [Links], Banks<'_>) {
+        let banks = Banks {
+            slots: &self.slots,
+            per_bank: self.per_bank,
+        };
+        (&mut self.links, banks)
     }
 
-    /// Refreshes component `c`'s inputs from the current outputs of its sources.
+    /// Publishes component `c`'s outputs into the bank of `parity`.
+    pub fn publish(&mut self, c: usize, instances: &mut [Instance], parity: u64) -> Result<()> {
+        let (links, banks) = self.parts();
+        links[c].publish(&mut instances[c], banks.of(parity))
+    }
+
+    /// Applies component `c`'s inputs from the bank of `parity`.
+    pub fn apply(&mut self, c: usize, instances: &mut [Instance], parity: u64) -> Result<bool> {
+        let (links, banks) = self.parts();
+        links[c].apply(&mut instances[c], banks.of(parity))
+    }
+
+    /// Refreshes component `c`'s inputs from the current outputs of its sources (Gauss–Seidel).
     pub fn transfer_into(&mut self, c: usize, instances: &mut [Instance]) -> Result<bool> {
-        self.gather(c, instances)?;
-        self.apply(c, instances)
+        for k in 0..self.links[c].sources.len() {
+            let source = self.links[c].sources[k];
+            self.publish(source, instances, 0)?;
+        }
+        self.apply(c, instances, 0)
     }
 
     /// Transfers every connection at once: all outputs are read before any input is set, so no
     /// value read depends on another set in the same transfer. Returns whether any input changed.
     pub fn transfer_all(&mut self, instances: &mut [Instance]) -> Result<bool> {
-        for c in 0..self.inputs.len() {
-            self.gather(c, instances)?;
+        for c in 0..self.links.len() {
+            self.publish(c, instances, 0)?;
         }
         let mut changed = false;
-        for c in 0..self.inputs.len() {
-            changed |= self.apply(c, instances)?;
+        for c in 0..self.links.len() {
+            changed |= self.apply(c, instances, 0)?;
         }
         Ok(changed)
+    }
+}
+
+/// Both banks of slots, shared by the threads of the parallel master.
+#[derive(Clone, Copy)]
+pub(crate) struct Banks<'a> {
+    slots: &'a [AtomicU64],
+    per_bank: usize,
+}
+
+impl<'a> Banks<'a> {
+    /// The bank of step parity `parity` (its lowest bit).
+    pub fn of(&self, parity: u64) -> &'a Bank {
+        let start = (parity % 2) as usize * self.per_bank;
+        &self.slots[start..start + self.per_bank]
     }
 }
 

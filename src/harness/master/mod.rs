@@ -37,6 +37,7 @@
 
 mod coupling;
 mod exchange;
+pub mod parallel;
 mod run;
 
 pub use coupling::Coupling;

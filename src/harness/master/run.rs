@@ -2,6 +2,7 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 use super::super::backend::StepOutcome;
 use super::super::error::{HarnessError, Result};
@@ -12,6 +13,7 @@ use super::super::simulation::{Experiment, Recorder, Schedule, SimulationResult}
 use super::super::system::{Port, System};
 use super::coupling::Coupling;
 use super::exchange::Exchange;
+use super::parallel::{self, Member, Plan, CALIBRATION_STEPS};
 
 /// How to run a system; `None` takes the system's default experiment.
 #[derive(Debug, Clone, Default)]
@@ -26,6 +28,11 @@ pub struct MasterOptions {
     /// when read, so an output interval longer than the step makes long runs cheaper.
     pub record_every: u64,
     pub logging: Logging,
+    /// Threads that step the components with [`Coupling::Jacobi`] (see [`super::parallel`]):
+    /// 0 and 1 step them in the calling thread; more are used only for runs longer than
+    /// [`super::parallel::CALIBRATION_STEPS`], at most one per component. Gauss–Seidel is serial
+    /// by nature and ignores it. The results do not depend on it.
+    pub threads: usize,
 }
 
 /// FMUs opened once (unpacked, library loaded) and shared by every run that uses them.
@@ -215,6 +222,116 @@ impl Master {
         Ok(())
     }
 
+    /// A [`Coupling::Jacobi`] step as [`Master::step`] makes it, adding each component's time
+    /// (its step, publication and application) to `costs`.
+    fn timed_jacobi_step(&mut self, costs: &mut [Duration]) -> Result<()> {
+        let t = self.time;
+        let next = self.experiment.point(self.steps_done + 1, self.schedule);
+        for (c, cost) in costs.iter_mut().enumerate() {
+            let clock = Instant::now();
+            if let StepOutcome::Terminated { at } = self.instances[c].do_step(t, next - t)? {
+                self.terminated_at = Some(at);
+            }
+            *cost += clock.elapsed();
+        }
+        if self.terminated_at.is_some() {
+            return Ok(());
+        }
+        for (c, cost) in costs.iter_mut().enumerate() {
+            let clock = Instant::now();
+            self.exchange.publish(c, &mut self.instances, 0)?;
+            *cost += clock.elapsed();
+        }
+        for (c, cost) in costs.iter_mut().enumerate() {
+            let clock = Instant::now();
+            self.exchange.apply(c, &mut self.instances, 0)?;
+            *cost += clock.elapsed();
+        }
+        self.steps_done += 1;
+        self.time = next;
+        Ok(())
+    }
+
+    /// Like [`Master::record`], adding each recorded component's time to `costs`.
+    fn timed_record(&mut self, row: &mut Vec<f64>, costs: &mut [Duration]) -> Result<()> {
+        let start = row.len();
+        row.resize(start + self.columns.len(), 0.0);
+        for r in &mut self.recorders {
+            let clock = Instant::now();
+            r.recorder
+                .read(&mut self.instances[r.component], &mut row[start..])?;
+            costs[r.component] += clock.elapsed();
+        }
+        Ok(())
+    }
+
+    /// The rest of the run on one thread per group of components; the calling thread takes the
+    /// first group and calls `progress(done)` after every step. Appends the recorded points.
+    fn run_parallel(
+        &mut self,
+        groups: &[Vec<usize>],
+        record_every: u64,
+        times: &mut Vec<f64>,
+        values: &mut Vec<f64>,
+        progress: impl FnMut(u64),
+    ) -> Result<()> {
+        let plan = Plan {
+            experiment: self.experiment,
+            schedule: self.schedule,
+            first: self.steps_done,
+            record_every,
+            width: self.columns.len(),
+        };
+        let mut group_of = vec![0; self.instances.len()];
+        for (g, members) in groups.iter().enumerate() {
+            for &c in members {
+                group_of[c] = g;
+            }
+        }
+        let (links, banks) = self.exchange.parts();
+        let mut recorders: Vec<Option<&mut super::super::simulation::Recorder>> =
+            (0..self.instances.len()).map(|_| None).collect();
+        for r in &mut self.recorders {
+            recorders[r.component] = Some(&mut r.recorder);
+        }
+        let mut members: Vec<Vec<Member<'_>>> = groups.iter().map(|_| Vec::new()).collect();
+        for (c, ((instance, links), recorder)) in self
+            .instances
+            .iter_mut()
+            .zip(links.iter_mut())
+            .zip(recorders)
+            .enumerate()
+        {
+            members[group_of[c]].push(Member {
+                instance,
+                links,
+                recorder,
+            });
+        }
+        let outcome = parallel::run(members, banks, plan, progress)?;
+        // Every group recorded the same points; each column comes from its component's group.
+        let mut column_group = vec![0; plan.width];
+        for r in &self.recorders {
+            for column in r.recorder.columns() {
+                column_group[column] = group_of[r.component];
+            }
+        }
+        let recorded = (plan.first + 1..=outcome.steps_done).filter(|&d| plan.recorded(d));
+        for (row, done) in recorded.enumerate() {
+            times.push(self.experiment.point(done, self.schedule));
+            values.extend(
+                column_group
+                    .iter()
+                    .enumerate()
+                    .map(|(column, &g)| outcome.rows[g][row * plan.width + column]),
+            );
+        }
+        self.steps_done = outcome.steps_done;
+        self.time = self.experiment.point(self.steps_done, self.schedule);
+        self.terminated_at = outcome.terminated_at;
+        Ok(())
+    }
+
     /// The recorded columns: `component.variable` and its unit.
     pub fn columns(&self) -> &[(String, Option<String>)] {
         &self.columns
@@ -303,17 +420,41 @@ pub fn simulate_system(
     let mut times = Vec::with_capacity(capacity);
     let mut values = Vec::with_capacity(capacity.saturating_mul(master.columns().len()));
     let every = (total / 100).max(1);
+    let threads = match options.coupling {
+        Coupling::Jacobi => options.threads.min(master.instances.len()),
+        Coupling::GaussSeidel => 1,
+    };
+    let parallel = threads > 1 && total > CALIBRATION_STEPS;
+    let mut costs = vec![Duration::ZERO; master.instances.len()];
     times.push(master.time());
     master.record(&mut values)?;
     while !master.is_done() {
-        master.step()?;
+        let calibrating = parallel && master.steps_done < CALIBRATION_STEPS;
+        if !calibrating && parallel {
+            let groups = parallel::partition(&costs, threads);
+            master.run_parallel(&groups, every_record, &mut times, &mut values, |done| {
+                if done % every == 0 || done == total {
+                    progress(done, total);
+                }
+            })?;
+            break;
+        }
+        if calibrating {
+            master.timed_jacobi_step(&mut costs)?;
+        } else {
+            master.step()?;
+        }
         if master.terminated_at.is_some() {
             break;
         }
         let (done, _) = master.progress();
         if done % every_record == 0 || master.is_done() {
             times.push(master.time());
-            master.record(&mut values)?;
+            if calibrating {
+                master.timed_record(&mut values, &mut costs)?;
+            } else {
+                master.record(&mut values)?;
+            }
         }
         if done % every == 0 || done == total {
             progress(done, total);
