@@ -127,9 +127,10 @@ fn forward_inverts_inverse_kinematics() {
         let (pose, delta, _, ev) = random_regular(&mut rng, &g);
         let guess = Pose::new(pose.x + 2e-3, pose.y - 2e-3, pose.phi + 5e-3);
         let fk = forward_kinematics(&g, ev.ik.theta(), delta, &guess).unwrap();
-        assert!((fk.pose.x - pose.x).abs() < 1e-10);
-        assert!((fk.pose.y - pose.y).abs() < 1e-10);
-        assert!((fk.pose.phi - pose.phi).abs() < 1e-10);
+        // Tight: Newton's early stop on quadratic convergence must leave no visible error.
+        assert!((fk.pose.x - pose.x).abs() < 1e-12);
+        assert!((fk.pose.y - pose.y).abs() < 1e-12);
+        assert!((fk.pose.phi - pose.phi).abs() < 1e-12);
         assert!(fk.iterations < 10);
         assert_eq!(fk.det_a.signum(), ev.jacobian.det_a.signum());
     }

@@ -15,6 +15,26 @@ use super::pose::Pose;
 /// Newton iterations before giving up.
 pub const MAX_ITERATIONS: usize = 50;
 
+/// Convergence tolerance on the Newton step [m, rad] (and, times l_12², on the residual).
+const TOLERANCE: f64 = 1e-13;
+
+/// Whether Newton, after a full step of size `previous`, now proposes a step of size `size`
+/// so much smaller that it converges quadratically, `size ≈ C·previous²`, and the error left
+/// after taking this step, `≈ C·size²`, is below a hundredth of [`TOLERANCE`]. This saves the
+/// last residual evaluation when the guess is good (the typical last step is 10⁻⁸ here, its
+/// successor 10⁻¹⁶). Only a clear contraction (by 10³ at least) counts, so a slowly converging
+/// Newton near a singularity falls back on the plain test.
+#[inline]
+fn quadratic_convergence_done(previous: Option<f64>, size: f64) -> bool {
+    match previous {
+        Some(previous) if previous > 0.0 && size <= 1e-3 * previous => {
+            let c = size / (previous * previous);
+            c * size * size <= 1e-2 * TOLERANCE
+        }
+        _ => false,
+    }
+}
+
 /// A converged forward-kinematics solution.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForwardSolution {
@@ -89,6 +109,8 @@ pub(crate) fn solve(
     let mut pose = *guess;
     let (mut f, mut jac) = residual(geometry, elbows, &pose);
     let guess_det = mode.unwrap_or_else(|| jac.determinant());
+    // The size of the last full Newton step, if the last step was one.
+    let mut last_full_step: Option<f64> = None;
     for iteration in 1..=MAX_ITERATIONS {
         let Some(inv) = jac.try_inverse() else {
             return Err(ForwardError::Singular { iteration });
@@ -97,9 +119,11 @@ pub(crate) fn solve(
         if !step.iter().all(|v| v.is_finite()) {
             return Err(ForwardError::Singular { iteration });
         }
-        if step.amax() <= 1e-13 && f.amax() <= 1e-13 * scale {
-            // Converged: the residual is at the tolerance and the remaining Newton step below it;
-            // take that step without evaluating the residual once more.
+        let size = step.amax();
+        let at_tolerance = size <= TOLERANCE && f.amax() <= TOLERANCE * scale;
+        if at_tolerance || quadratic_convergence_done(last_full_step, size) {
+            // Converged: the remaining Newton step is at (or, converging quadratically, leaves
+            // an error below) the tolerance; take it without evaluating the residual once more.
             let det = jac.determinant();
             if det.signum() != guess_det.signum() {
                 return Err(ForwardError::AssemblyModeChanged);
@@ -122,6 +146,7 @@ pub(crate) fn solve(
             );
             let (tf, tjac) = residual(geometry, elbows, &trial);
             if tf.norm_squared() < previous || t < 1e-3 {
+                last_full_step = (t == 1.0).then_some(size);
                 (pose, f, jac) = (trial, tf, tjac);
                 break;
             }
