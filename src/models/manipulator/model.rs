@@ -5,8 +5,8 @@ use nalgebra::{Matrix3, Matrix3x4, Vector3};
 use crate::fmi::state::{Reader, Writer};
 use crate::fmi::{Logger, Model, ModelError, ValueRef, Values};
 use crate::kinematics::{
-    forward_kinematics, nonlinear_worst_case, Evaluation, InverseSolution, Point, Pose,
-    PoseEvaluator,
+    forward_kinematics, linear_bound, nonlinear_worst_case, Evaluation, Indices, InverseSolution,
+    Jacobian, Point, Pose, PoseEvaluator,
 };
 use crate::planning::optimiser::{
     optimise_pattern, optimise_segment, OptimiserSettings, PreparedSegment,
@@ -64,10 +64,41 @@ struct Held {
     /// kinematics, so it is computed only when `nl_err_*` is read or the state is saved
     /// ([`Model::complete_outputs`]).
     nonlinear_pending: Option<InverseSolution>,
+    /// J′ whose indices κ, η, γ are still to be computed (on demand like the nonlinear worst
+    /// case: a closed loop reads the setpoints every step, the indices rarely).
+    indices_pending: Option<Matrix3x4<f64>>,
     singular: bool,
 }
 
 impl Held {
+    /// (κ, η, γ), computed now if they are pending.
+    fn indices_now(&self) -> [f64; 3] {
+        match &self.indices_pending {
+            Some(homogenised) => {
+                let i = Indices::of(homogenised);
+                [i.kappa, i.eta, i.gain]
+            }
+            None => [self.kappa, self.eta, self.gamma],
+        }
+    }
+
+    /// Computes whatever of the on-demand outputs `wanted` names is pending and writes it.
+    fn complete(&mut self, c: &Config, v: &mut Values, wanted: impl Fn(&[ValueRef]) -> bool) {
+        if self.indices_pending.is_some() && wanted(&[vr::KAPPA, vr::ETA, vr::GAMMA]) {
+            [self.kappa, self.eta, self.gamma] = self.indices_now();
+            self.indices_pending = None;
+            v.set_f64(vr::KAPPA, self.kappa);
+            v.set_f64(vr::ETA, self.eta);
+            v.set_f64(vr::GAMMA, self.gamma);
+        }
+        if self.nonlinear_pending.is_some() && wanted(&[vr::NL_ERR_XY, vr::NL_ERR_PHI]) {
+            self.nonlinear = self.nonlinear_now(c);
+            self.nonlinear_pending = None;
+            v.set_f64(vr::NL_ERR_XY, self.nonlinear[0]);
+            v.set_f64(vr::NL_ERR_PHI, self.nonlinear[1]);
+        }
+    }
+
     /// The nonlinear worst case, computed now if it is pending.
     fn nonlinear_now(&self, c: &Config) -> [f64; 2] {
         match &self.nonlinear_pending {
@@ -441,25 +472,27 @@ impl Manipulator {
         v.set_i32(vr::SEGMENT, cmd.segment);
         v.set_bool(vr::SWITCHING, cmd.switching);
         let evaluation =
-            PoseEvaluator::new(&c.geometry, &pose, c.mode).and_then(|e| e.at(delta, &c.errors));
+            PoseEvaluator::new(&c.geometry, &pose, c.mode).and_then(|e| e.jacobians(delta));
         match evaluation {
-            Ok(ev) => {
+            Ok((ik, jacobian, homogenised)) => {
                 self.unreachable_warned = false;
+                let bound = linear_bound(&jacobian.j, &c.errors);
                 let held = Held {
-                    theta: ev.ik.theta(),
-                    psi: ev.ik.psi(),
+                    theta: ik.theta(),
+                    psi: ik.psi(),
                     delta,
-                    det_a: ev.jacobian.det_a,
-                    kappa: ev.indices.kappa,
-                    eta: ev.indices.eta,
-                    gamma: ev.indices.gain,
-                    err: [ev.bound.x, ev.bound.y, ev.bound.phi, ev.bound.xy],
+                    det_a: jacobian.det_a,
                     // NaN until computed: never observable, complete_outputs comes first.
+                    kappa: f64::NAN,
+                    eta: f64::NAN,
+                    gamma: f64::NAN,
+                    indices_pending: Some(homogenised),
+                    err: [bound.x, bound.y, bound.phi, bound.xy],
                     nonlinear: [if c.compute_nonlinear { f64::NAN } else { 0.0 }; 2],
-                    nonlinear_pending: c.compute_nonlinear.then_some(ev.ik),
-                    singular: ev.singular(),
+                    nonlinear_pending: c.compute_nonlinear.then_some(ik),
+                    singular: jacobian.singular(),
                 };
-                let rates = joint_rates(&ev, cmd.velocity, cmd.delta_rate);
+                let rates = joint_rates(&jacobian, cmd.velocity, cmd.delta_rate);
                 write_held(v, &held);
                 for (r, rate) in vr::THETA_DOT.iter().zip(rates) {
                     v.set_f64(*r, rate);
@@ -617,8 +650,8 @@ fn write_actual(
 }
 
 /// θ̇ = J_rot⁻¹ (ẋ − J_δ δ̇) (eq 9 solved for the rotary joints); zero where singular.
-fn joint_rates(ev: &Evaluation, velocity: [f64; 3], delta_rate: f64) -> [f64; 3] {
-    let j = &ev.jacobian.j;
+fn joint_rates(jacobian: &Jacobian, velocity: [f64; 3], delta_rate: f64) -> [f64; 3] {
+    let j = &jacobian.j;
     let j_rot: Matrix3<f64> = j.fixed_view::<3, 3>(0, 0).into_owned();
     match j_rot.try_inverse() {
         Some(inv) if j.iter().all(|x| x.is_finite()) => {
@@ -732,19 +765,12 @@ impl Model for Manipulator {
     }
 
     fn complete_outputs(&mut self, v: &mut Values, requested: Option<&[ValueRef]>) {
-        let wanted = requested.is_none_or(|vrs| {
-            vrs.iter()
-                .any(|r| *r == vr::NL_ERR_XY || *r == vr::NL_ERR_PHI)
-        });
         let (Some(ready), Some(held)) = (&self.ready, &mut self.held) else {
             return;
         };
-        if wanted && held.nonlinear_pending.is_some() {
-            held.nonlinear = held.nonlinear_now(&ready.config);
-            held.nonlinear_pending = None;
-            v.set_f64(vr::NL_ERR_XY, held.nonlinear[0]);
-            v.set_f64(vr::NL_ERR_PHI, held.nonlinear[1]);
-        }
+        held.complete(&ready.config, v, |outputs| {
+            requested.is_none_or(|vrs| vrs.iter().any(|r| outputs.contains(r)))
+        });
     }
 
     fn step(&mut self, v: &mut Values, t: f64, h: f64, log: &Logger) -> Result<(), ModelError> {
@@ -820,7 +846,8 @@ impl Model for Manipulator {
                 for x in h.theta.iter().chain(&h.psi) {
                     w.f64(*x);
                 }
-                for x in [h.delta, h.det_a, h.kappa, h.eta, h.gamma] {
+                let [kappa, eta, gamma] = h.indices_now();
+                for x in [h.delta, h.det_a, kappa, eta, gamma] {
                     w.f64(x);
                 }
                 let nonlinear = match &self.ready {
@@ -995,7 +1022,7 @@ fn partials(c: &Config, v: &Values, unknown: ValueRef, known: ValueRef) -> Optio
             .ok()?
             .at(v.f64(vr::DELTA), &c.errors)
             .ok()?;
-        let rates = joint_rates(&ev, [dir[0], dir[1], dir[2]], dir[3]);
+        let rates = joint_rates(&ev.jacobian, [dir[0], dir[1], dir[2]], dir[3]);
         if let Some(i) = theta {
             return Some(rates[i]);
         }
@@ -1129,6 +1156,9 @@ mod tests {
         run(&mut m, &mut v, 5.0, &log);
         run(&mut restored, &mut u, 5.0, &log);
         assert_eq!(restored.optimisations(), 0);
+        // Every output as an importer reads it (the on-demand ones computed).
+        m.complete_outputs(&mut v, None);
+        restored.complete_outputs(&mut u, None);
         assert_eq!(u, v, "the restored instance continues identically");
     }
 
