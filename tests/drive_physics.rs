@@ -275,3 +275,29 @@ fn unstable_parameter_combinations_are_refused_at_initialization() {
     assert_eq!(d.set_f64("test", &[vr::INTERNAL_STEP], &[5e-3]), Status::Ok);
     assert_eq!(d.exit_initialization(), Status::Error);
 }
+
+/// A tunable gain set between steps takes effect at the next step (the drive keeps its checked
+/// parameters between steps), and a combination the internal step cannot resolve is refused at
+/// that step with Error.
+#[test]
+fn a_tunable_gain_changed_between_steps_takes_effect_and_is_checked() {
+    let mut reference = drive(&[], &[]);
+    let mut tuned = drive(&[], &[]);
+    for d in [&mut reference, &mut tuned] {
+        set(d, vr::POSITION_REF, 0.2);
+        run(d, 1e-3, 20, |_| {});
+    }
+    set(&mut tuned, vr::POSITION_GAIN, 60.0);
+    run(&mut reference, 1e-3, 1, |_| {});
+    run(&mut tuned, 1e-3, 1, |_| {});
+    let (slow, fast) = (
+        get(&mut reference, vr::VELOCITY),
+        get(&mut tuned, vr::VELOCITY),
+    );
+    assert!(fast > slow, "doubled k_p accelerates: {fast} vs {slow}");
+
+    // 1e-4 s internal step * 2000 /s = 0.2 > 0.1.
+    set(&mut tuned, vr::POSITION_GAIN, 2000.0);
+    let t = tuned.values().time();
+    assert_eq!(tuned.do_step("test", t, 1e-3), Status::Error);
+}

@@ -308,8 +308,9 @@ fn create(ctx: &ModelContext) -> Result<Box<dyn Model>, String> {
     }))
 }
 
-/// Parameters read once per step from the value store.
-#[derive(Clone, Copy, Debug)]
+/// The parameters as the internal step uses them: read and checked at initialization, and again
+/// only when a tunable one changed or a state was restored.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Params {
     inertia: f64,
     viscous: f64,
@@ -323,6 +324,21 @@ struct Params {
     dt: f64,
     quantum: f64,
     modulo: f64,
+    /// 1/inertia, 1/T_i and 1/coulomb_velocity: the step multiplies.
+    inv_inertia: f64,
+    inv_ti: f64,
+    inv_coulomb_velocity: f64,
+}
+
+/// The tunable parameters' bits: what can change between steps.
+type TunableKey = [u64; 3];
+
+fn tunable_key(v: &Values) -> TunableKey {
+    [
+        v.f64(vr::POSITION_GAIN).to_bits(),
+        v.f64(vr::VELOCITY_BANDWIDTH).to_bits(),
+        v.f64(vr::INTEGRAL_TIME).to_bits(),
+    ]
 }
 
 impl Params {
@@ -341,6 +357,9 @@ impl Params {
             dt: v.f64(vr::INTERNAL_STEP),
             quantum: quantum(v),
             modulo: v.f64(vr::POSITION_MODULO),
+            inv_inertia: 1.0 / inertia,
+            inv_ti: 1.0 / v.f64(vr::INTEGRAL_TIME),
+            inv_coulomb_velocity: 1.0 / v.f64(vr::COULOMB_VELOCITY),
         }
     }
 
@@ -383,6 +402,15 @@ fn position_error(error: f64, modulo: f64) -> f64 {
     }
 }
 
+/// tanh(x) from one `exp` instead of libm's `tanh` (twice as fast here): (1 − e)/(1 + e) with
+/// e = exp(−2|x|), the sign of x restored. Its absolute error is below 2.3·10⁻¹⁶ (one unit in
+/// the last place of 1), which is what the friction effort F_c·tanh needs.
+#[inline]
+fn tanh(x: f64) -> f64 {
+    let e = (-2.0 * x.abs()).exp();
+    ((1.0 - e) / (1.0 + e)).copysign(x)
+}
+
 fn quantum(v: &Values) -> f64 {
     if v.i32(vr::AXIS_KIND) == 0 {
         2.0 * PI / f64::from(v.i32(vr::COUNTS_PER_REV))
@@ -404,6 +432,9 @@ pub struct Drive {
     steps: u64,
     start_time: f64,
     readme_found: bool,
+    /// The checked parameters and the tunable values they were made with (`None` after a
+    /// restore, whose values may differ).
+    params: Option<(Params, TunableKey)>,
 }
 
 /// Version of the drive's state bytes.
@@ -420,7 +451,7 @@ impl Drive {
         let measured = self.encoder_count(p.quantum) * p.quantum;
         let velocity_cmd = p.kp * position_error(r - measured, p.modulo) + vff;
         let velocity_error = velocity_cmd - self.velocity;
-        let demand = p.kv * (velocity_error + self.integral / p.ti);
+        let demand = p.kv * (velocity_error + self.integral * p.inv_ti);
         self.saturated = demand.abs() > p.limit;
         self.effort = demand.clamp(-p.limit, p.limit);
         // Conditional integration: hold the integrator while saturated and pushing further.
@@ -428,9 +459,9 @@ impl Drive {
             self.integral += velocity_error * p.dt;
         }
         let friction =
-            p.viscous * self.velocity + p.coulomb * (self.velocity / p.coulomb_velocity).tanh();
+            p.viscous * self.velocity + p.coulomb * tanh(self.velocity * p.inv_coulomb_velocity);
         // Semi-implicit (symplectic) Euler: velocity first, then position with the new velocity.
-        self.velocity += p.dt * (self.effort - friction) / p.inertia;
+        self.velocity += p.dt * (self.effort - friction) * p.inv_inertia;
         self.motor_position += p.dt * self.velocity;
         let half_gap = 0.5 * p.backlash;
         let slack = self.motor_position - self.joint_position;
@@ -438,6 +469,20 @@ impl Drive {
             self.joint_position = self.motor_position - half_gap;
         } else if slack < -half_gap {
             self.joint_position = self.motor_position + half_gap;
+        }
+    }
+
+    /// The parameters for the next step, read and checked again if a tunable one changed.
+    fn params(&mut self, v: &Values) -> Result<Params, ModelError> {
+        let key = tunable_key(v);
+        match self.params {
+            Some((p, k)) if k == key => Ok(p),
+            _ => {
+                let p = Params::read(v);
+                p.check()?;
+                self.params = Some((p, key));
+                Ok(p)
+            }
         }
     }
 
@@ -476,6 +521,7 @@ impl Model for Drive {
             joint_position: x0,
             start_time: v.time(),
             readme_found: self.readme_found,
+            params: Some((p, tunable_key(v))),
             ..Drive::default()
         };
         if !self.readme_found {
@@ -490,8 +536,7 @@ impl Model for Drive {
     }
 
     fn step(&mut self, v: &mut Values, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
-        let p = Params::read(v);
-        p.check()?;
+        let p = self.params(v)?;
         let (r, vff) = (v.f64(vr::POSITION_REF), v.f64(vr::VELOCITY_FF));
         let target = (((t + h - self.start_time) / p.dt) + 1e-6).floor();
         let target = if target > 0.0 { target as u64 } else { 0 };
@@ -560,6 +605,7 @@ impl Model for Drive {
         self.saturated = r.bool()?;
         self.steps = r.u64()?;
         self.start_time = r.f64()?;
+        self.params = None;
         Ok(())
     }
 }
