@@ -19,7 +19,7 @@ use super::timeline::{MotionLimits, Timeline};
 use super::variables::{vr, MAX_CORNERS, VARIABLES};
 
 /// Version of the manipulator's state bytes.
-const STATE_VERSION: u8 = 1;
+const STATE_VERSION: u8 = 2;
 
 /// A δ switch in progress (follow mode): a trapezoidal move from `from` to `to` starting at `start`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -262,6 +262,8 @@ impl Follow {
 struct Measured {
     /// The last pose forward kinematics found.
     pose: Option<Pose>,
+    /// The measured joints (θ1..3, δ) `pose` was found from, as bits, and det A there.
+    found_from: Option<([u64; 4], f64)>,
     warned: bool,
 }
 
@@ -284,35 +286,42 @@ impl Measured {
     ) {
         let theta = vr::THETA_MEAS.map(|r| v.f64(r));
         let delta = v.f64(vr::DELTA_MEAS);
-        let solve = |guess: &Pose| -> Result<Pose, String> {
+        let joints = [theta[0], theta[1], theta[2], delta].map(f64::to_bits);
+        let in_mode = |det_a: f64| !assembly.is_some_and(|sign| det_a * sign <= 0.0);
+        // The same orientation as the desired one up to whole turns, so that dev_phi is the
+        // angular deviation.
+        let near_desired = |pose: Pose| {
+            let turns = ((pose.phi - desired.phi) / std::f64::consts::TAU).round();
+            Pose::new(pose.x, pose.y, pose.phi - turns * std::f64::consts::TAU)
+        };
+        let solve = |guess: &Pose| -> Result<(Pose, f64), String> {
             let fk =
                 forward_kinematics(&c.geometry, theta, delta, guess).map_err(|e| e.to_string())?;
-            if assembly.is_some_and(|sign| fk.det_a * sign <= 0.0) {
+            if !in_mode(fk.det_a) {
                 return Err(
                     "the solution is in another assembly mode than the desired pose".into(),
                 );
             }
-            // The same orientation as the desired one up to whole turns, so that dev_phi is the
-            // angular deviation.
-            let turns = ((fk.pose.phi - desired.phi) / std::f64::consts::TAU).round();
-            Ok(Pose::new(
-                fk.pose.x,
-                fk.pose.y,
-                fk.pose.phi - turns * std::f64::consts::TAU,
-            ))
+            Ok((near_desired(fk.pose), fk.det_a))
         };
-        // Newton from the last actual pose follows the robot continuously; when the joints jumped
-        // (a new commanded pose, drives starting away from it) and that fails, the desired pose is
-        // the better guess.
-        let solution = match self.pose {
-            Some(last) => solve(&last).or_else(|e| solve(&desired).map_err(|_| e)),
-            None => solve(&desired),
+        let solution = match (self.pose, self.found_from) {
+            // Encoders move in counts: most steps the measured joints are those of the last
+            // solution, and so is the pose.
+            (Some(last), Some((from, det_a))) if from == joints && in_mode(det_a) => {
+                Ok((near_desired(last), det_a))
+            }
+            // Newton from the last actual pose follows the robot continuously; when the joints
+            // jumped (a new commanded pose, drives starting away from it) and that fails, the
+            // desired pose is the better guess.
+            (Some(last), _) => solve(&last).or_else(|e| solve(&desired).map_err(|_| e)),
+            (None, _) => solve(&desired),
         };
         let actual = match solution {
-            Ok(pose) => {
+            Ok((pose, det_a)) => {
                 if advancing {
                     self.warned = false;
                     self.pose = Some(pose);
+                    self.found_from = Some((joints, det_a));
                 }
                 pose
             }
@@ -870,6 +879,16 @@ impl Model for Manipulator {
             }
             None => w.bool(false),
         }
+        match self.measured.found_from {
+            Some((joints, det_a)) => {
+                w.bool(true);
+                for bits in joints {
+                    w.u64(bits);
+                }
+                w.f64(det_a);
+            }
+            None => w.bool(false),
+        }
         w.bool(self.unreachable_warned);
         w.bool(f.delta_warned);
         w.bool(self.measured.warned);
@@ -930,12 +949,19 @@ impl Model for Manipulator {
         } else {
             None
         };
+        let pose = if r.bool()? {
+            Some(Pose::new(r.f64()?, r.f64()?, r.f64()?))
+        } else {
+            None
+        };
+        let found_from = if r.bool()? {
+            Some(([r.u64()?, r.u64()?, r.u64()?, r.u64()?], r.f64()?))
+        } else {
+            None
+        };
         let mut measured = Measured {
-            pose: if r.bool()? {
-                Some(Pose::new(r.f64()?, r.f64()?, r.f64()?))
-            } else {
-                None
-            },
+            pose,
+            found_from,
             warned: false,
         };
         let unreachable_warned = r.bool()?;
