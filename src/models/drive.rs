@@ -411,6 +411,21 @@ fn tanh(x: f64) -> f64 {
     ((1.0 - e) / (1.0 + e)).copysign(x)
 }
 
+/// ⌊x⌋ by a round trip through `i64` where x is small enough (every encoder count is),
+/// else libm's. x86-64 without SSE4.1 has no rounding instruction, so `f64::floor` is a call;
+/// this is two conversions and a compare, exact for |x| < 2⁶², NaN and ±∞ pass through.
+#[inline]
+fn floor(x: f64) -> f64 {
+    const LIMIT: f64 = 4_611_686_018_427_387_904.0; // 2^62
+    if x.abs() < LIMIT {
+        let t = x as i64 as f64;
+        // The sign of x keeps ⌊−0⌋ = −0 (every other result already has it).
+        (if t > x { t - 1.0 } else { t }).copysign(x)
+    } else {
+        x.floor()
+    }
+}
+
 fn quantum(v: &Values) -> f64 {
     if v.i32(vr::AXIS_KIND) == 0 {
         2.0 * PI / f64::from(v.i32(vr::COUNTS_PER_REV))
@@ -442,7 +457,7 @@ const STATE_VERSION: u8 = 1;
 
 impl Drive {
     fn encoder_count(&self, q: f64) -> f64 {
-        (self.motor_position / q).floor()
+        floor(self.motor_position / q)
     }
 
     /// One internal step with inputs `r` (position) and `vff` (velocity feed-forward).
@@ -487,7 +502,7 @@ impl Drive {
     }
 
     fn write_outputs(&self, v: &mut Values) {
-        let q = quantum(v);
+        let q = self.params.map_or_else(|| quantum(v), |(p, _)| p.quantum);
         let count = self.encoder_count(q);
         let measured = count * q;
         v.set_f64(vr::ENCODER_QUANTUM, q);
@@ -607,5 +622,53 @@ impl Model for Drive {
         self.start_time = r.f64()?;
         self.params = None;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floor_equals_libm_bit_for_bit() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            -1.0 - f64::EPSILON,
+            1.0 - f64::EPSILON / 2.0,
+            4.5e15,
+            -4.5e15 - 0.5,
+            9.2e18,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ];
+        let mut x = 0.123_f64;
+        for _ in 0..100_000 {
+            x = (x * 3.7 + 0.31).fract();
+            values.push((x - 0.5) * 1e7);
+            values.push((x - 0.5) * 3.0);
+        }
+        for v in values {
+            assert_eq!(floor(v).to_bits(), v.floor().to_bits(), "floor({v:e})");
+        }
+        assert!(floor(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn tanh_is_within_one_unit_of_libm() {
+        for k in -400_000..=400_000 {
+            let x = f64::from(k) * 1e-4;
+            assert!((tanh(x) - x.tanh()).abs() <= 2.3e-16, "tanh({x})");
+        }
+        assert_eq!(tanh(-0.0).to_bits(), (-0.0f64).to_bits());
+        assert_eq!(tanh(1e300), 1.0);
+        assert!(tanh(f64::NAN).is_nan());
     }
 }

@@ -9,7 +9,9 @@
 //! The slots are atomics (read and written `Relaxed`), so the parallel master can share them
 //! between threads: its barrier orders the publications of a step before the applications that
 //! read them. There are two banks of slots, one per parity of the step, so that a thread can
-//! publish step `k + 1` while another still applies step `k`.
+//! publish step `k + 1` while another still applies step `k`. Each component's slots start on a
+//! cache line of their own, so threads publishing different components never write to the same
+//! line (false sharing would cost a line transfer per write).
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -32,30 +34,52 @@ pub(crate) struct Links {
     sources: Vec<usize>,
 }
 
+/// Slots per cache-line block (128 bytes: adjacent-line prefetch pairs 64-byte lines).
+const LINE: usize = 16;
+
+/// One aligned block of slots.
+#[repr(align(128))]
+struct Line([AtomicU64; LINE]);
+
 /// One bank of slots.
-pub(crate) type Bank = [AtomicU64];
+#[derive(Clone, Copy)]
+pub(crate) struct Bank<'a> {
+    lines: &'a [Line],
+}
+
+impl Bank<'_> {
+    #[inline]
+    fn load(&self, slot: usize) -> f64 {
+        f64::from_bits(self.lines[slot / LINE].0[slot % LINE].load(Ordering::Relaxed))
+    }
+
+    #[inline]
+    fn store(&self, slot: usize, value: f64) {
+        self.lines[slot / LINE].0[slot % LINE].store(value.to_bits(), Ordering::Relaxed);
+    }
+}
 
 impl Links {
     /// Reads the connected outputs of `instance` into their slots of `bank`.
-    pub fn publish(&mut self, instance: &mut Instance, bank: &Bank) -> Result<()> {
+    pub fn publish(&mut self, instance: &mut Instance, bank: Bank<'_>) -> Result<()> {
         if self.outputs.is_empty() {
             return Ok(());
         }
         instance.get_real(&self.outputs, &mut self.buffer)?;
         for (&slot, value) in self.output_slots.iter().zip(&self.buffer) {
-            bank[slot].store(value.to_bits(), Ordering::Relaxed);
+            bank.store(slot, *value);
         }
         Ok(())
     }
 
     /// Sets the connected inputs of `instance` from `bank` if any differs from what it has;
     /// returns whether it set them.
-    pub fn apply(&mut self, instance: &mut Instance, bank: &Bank) -> Result<bool> {
+    pub fn apply(&mut self, instance: &mut Instance, bank: Bank<'_>) -> Result<bool> {
         if self.inputs.is_empty() {
             return Ok(false);
         }
         for (value, &slot) in self.pending.iter_mut().zip(&self.input_slots) {
-            *value = f64::from_bits(bank[slot].load(Ordering::Relaxed));
+            *value = bank.load(slot);
         }
         if self
             .applied
@@ -76,8 +100,8 @@ impl Links {
 /// The connection plan of a system, with its slots.
 pub(crate) struct Exchange {
     links: Vec<Links>,
-    slots: Box<[AtomicU64]>,
-    per_bank: usize,
+    lines: Box<[Line]>,
+    lines_per_bank: usize,
 }
 
 impl Exchange {
@@ -120,19 +144,40 @@ impl Exchange {
                 target.sources.sort_unstable();
             }
         }
-        let slots = (0..2 * slot_count).map(|_| AtomicU64::new(0)).collect();
+        // Renumber the slots so that each component's start on a line of their own.
+        let mut first = Vec::with_capacity(links.len());
+        let mut lines_per_bank = 0;
+        for l in &links {
+            first.push(lines_per_bank * LINE);
+            lines_per_bank += l.outputs.len().div_ceil(LINE);
+        }
+        let mut renumbered = vec![0; slot_count];
+        for (c, l) in links.iter_mut().enumerate() {
+            for (k, slot) in l.output_slots.iter_mut().enumerate() {
+                renumbered[*slot] = first[c] + k;
+                *slot = first[c] + k;
+            }
+        }
+        for l in &mut links {
+            for slot in &mut l.input_slots {
+                *slot = renumbered[*slot];
+            }
+        }
+        let lines = (0..2 * lines_per_bank)
+            .map(|_| Line(std::array::from_fn(|_| AtomicU64::new(0))))
+            .collect();
         Ok(Self {
             links,
-            slots,
-            per_bank: slot_count,
+            lines,
+            lines_per_bank,
         })
     }
 
     /// Every component's links and the slots, for the parallel master.
     pub fn parts(&mut self) -> (&mut [Links], Banks<'_>) {
         let banks = Banks {
-            slots: &self.slots,
-            per_bank: self.per_bank,
+            lines: &self.lines,
+            lines_per_bank: self.lines_per_bank,
         };
         (&mut self.links, banks)
     }
@@ -175,15 +220,17 @@ impl Exchange {
 /// Both banks of slots, shared by the threads of the parallel master.
 #[derive(Clone, Copy)]
 pub(crate) struct Banks<'a> {
-    slots: &'a [AtomicU64],
-    per_bank: usize,
+    lines: &'a [Line],
+    lines_per_bank: usize,
 }
 
 impl<'a> Banks<'a> {
     /// The bank of step parity `parity` (its lowest bit).
-    pub fn of(&self, parity: u64) -> &'a Bank {
-        let start = (parity % 2) as usize * self.per_bank;
-        &self.slots[start..start + self.per_bank]
+    pub fn of(&self, parity: u64) -> Bank<'a> {
+        let start = (parity % 2) as usize * self.lines_per_bank;
+        Bank {
+            lines: &self.lines[start..start + self.lines_per_bank],
+        }
     }
 }
 
