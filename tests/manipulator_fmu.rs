@@ -158,6 +158,27 @@ fn trajectory_mode_pattern_and_outputs_equal_the_library() {
                 let ev = reference.evaluate(&sp.pose, sp.delta);
                 let at = format!("{what} t = {}", t + H);
                 assert_outputs(&at, &outputs(&mut m), &ev);
+                if k % 25 == 0 {
+                    // The joint rates are the time derivatives of the library's IK along the
+                    // trajectory (central differences over ±1 µs).
+                    let e = 1e-6;
+                    let theta_at = |t: f64| {
+                        let sp = timeline.at(t);
+                        reference.evaluate(&sp.pose, sp.delta).ik.theta()
+                    };
+                    let (before, after) = (theta_at(t + H - e), theta_at(t + H + e));
+                    for i in 0..3 {
+                        let mut d = after[i] - before[i];
+                        d -= std::f64::consts::TAU * (d / std::f64::consts::TAU).round();
+                        let want = d / (2.0 * e);
+                        let got = m.real(vr::THETA_DOT[i]);
+                        assert!(
+                            (got - want).abs() <= 1e-6 * (1.0 + want.abs()),
+                            "{at}: theta{}_dot {got} vs {want}",
+                            i + 1
+                        );
+                    }
+                }
                 assert_eq!(m.int(vr::SEGMENT), sp.segment as i32, "{at}");
                 assert_eq!(flag(&mut m, vr::SWITCHING), sp.switching, "{at}");
                 switches += usize::from(sp.switching);

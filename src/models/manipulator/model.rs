@@ -1,6 +1,6 @@
 //! The manipulator as a [`Model`]: trajectory mode and follow mode, outputs from the kinematics.
 
-use nalgebra::{Matrix3, Matrix3x4, Vector3};
+use nalgebra::{Matrix3x4, Vector3};
 
 use crate::fmi::state::{Reader, Writer};
 use crate::fmi::{Logger, Model, ModelError, ValueRef, Values};
@@ -658,18 +658,24 @@ fn write_actual(
     }
 }
 
-/// θ̇ = J_rot⁻¹ (ẋ − J_δ δ̇) (eq 9 solved for the rotary joints); zero where singular.
+/// θ̇ = B_rot⁻¹ (A ẋ − b_δ δ̇): eq 9 written as A ẋ = B q̇ and solved for the rotary joints,
+/// whose block of B is diagonal (eq 12), so no matrix is inverted. Zero where J is unbounded
+/// (type II) or a b_ii vanishes (type I).
 fn joint_rates(jacobian: &Jacobian, velocity: [f64; 3], delta_rate: f64) -> [f64; 3] {
-    let j = &jacobian.j;
-    let j_rot: Matrix3<f64> = j.fixed_view::<3, 3>(0, 0).into_owned();
-    match j_rot.try_inverse() {
-        Some(inv) if j.iter().all(|x| x.is_finite()) => {
-            let rhs = Vector3::from(velocity) - j.column(3) * delta_rate;
-            let r = inv * rhs;
-            [r[0], r[1], r[2]]
-        }
-        _ => [0.0; 3],
+    if jacobian.type_two_singular() {
+        return [0.0; 3];
     }
+    let (a, b) = (&jacobian.a, &jacobian.b);
+    let ax = a * Vector3::from(velocity);
+    let mut rates = [0.0; 3];
+    for (i, rate) in rates.iter_mut().enumerate() {
+        let b_ii = b[(i, i)];
+        if b_ii == 0.0 || !b_ii.is_finite() {
+            return [0.0; 3];
+        }
+        *rate = (ax[i] - b[(i, 3)] * delta_rate) / b_ii;
+    }
+    rates
 }
 
 fn write_held(v: &mut Values, h: &Held) {
