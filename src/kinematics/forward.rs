@@ -10,6 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::error::ForwardError;
 use super::geometry::{Geometry, Point};
 use super::inverse::PlatformJoints;
+use super::jacobian::adjugate;
 use super::pose::Pose;
 
 /// Newton iterations before giving up.
@@ -112,10 +113,12 @@ pub(crate) fn solve(
     // The size of the last full Newton step, if the last step was one.
     let mut last_full_step: Option<f64> = None;
     for iteration in 1..=MAX_ITERATIONS {
-        let Some(inv) = jac.try_inverse() else {
+        // Cramer's rule: one division instead of the nine of an explicit inverse.
+        let det = jac.determinant();
+        if det == 0.0 {
             return Err(ForwardError::Singular { iteration });
-        };
-        let step = inv * f;
+        }
+        let step = adjugate(&jac) * f * det.recip();
         if !step.iter().all(|v| v.is_finite()) {
             return Err(ForwardError::Singular { iteration });
         }
@@ -124,7 +127,6 @@ pub(crate) fn solve(
         if at_tolerance || quadratic_convergence_done(last_full_step, size) {
             // Converged: the remaining Newton step is at (or, converging quadratically, leaves
             // an error below) the tolerance; take it without evaluating the residual once more.
-            let det = jac.determinant();
             if det.signum() != guess_det.signum() {
                 return Err(ForwardError::AssemblyModeChanged);
             }
