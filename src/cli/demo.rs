@@ -43,9 +43,10 @@ pub struct DemoArgs {
     #[arg(long, default_value_t = Coupling::Jacobi)]
     pub coupling: Coupling,
     /// Threads that step the components (Jacobi coupling only; the results do not depend on
-    /// it). Default: one per available core.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
-    pub threads: Option<u32>,
+    /// it, bit for bit). More than one pays off where the cores exchange data quickly; on a
+    /// two-core VM it is within the noise of one.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub threads: u32,
     /// FMI version of the FMUs co-simulated: 2 or 3.
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
     pub fmi: u8,
@@ -106,10 +107,7 @@ fn demo(args: &DemoArgs) -> Result<(), SystemError> {
     let mut cache = FmuCache::new();
     cache.open(&fmus.manipulator)?;
     cache.open(&fmus.drive)?;
-    let threads = args.threads.map_or_else(
-        || std::thread::available_parallelism().map_or(1, usize::from),
-        |n| n as usize,
-    );
+    let threads = args.threads as usize;
     let mut runs: Vec<SystemRun> = Vec::new();
     let started = Instant::now();
     for method in METHODS {

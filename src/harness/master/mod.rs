@@ -19,6 +19,11 @@
 //! the row at `t_{k+1}` is recorded after that transfer: an output with direct feedthrough (the
 //! manipulator's `dev_*` from `theta*_meas`) is recorded with the inputs of the same instant.
 //! An input is set only when its value changed, so an unchanged input costs no re-evaluation.
+//! Each component's connected outputs are read with one `get` (module `exchange`).
+//!
+//! **Threads** — with [`Coupling::Jacobi`] and [`MasterOptions::threads`] > 1 the components
+//! are stepped by several threads after the first steps ([`parallel`]): the same calls reach
+//! every instance in the same order, so the results are bit-identical to one thread.
 //!
 //! # What this means for the manipulator and its drives
 //! In trajectory mode the manipulator's setpoints (`theta1..3`, `delta`, the rates) are functions

@@ -2,7 +2,7 @@
 //!
 //! With [`Coupling::Jacobi`](super::Coupling::Jacobi) the components' steps of one communication
 //! step are independent of one another, and so are their publications and applications (see
-//! [`super::exchange`]). The components are split into groups, one thread per group; per step each
+//! module `exchange`). The components are split into groups, one thread per group; per step each
 //! thread does, for each of its components, `doStep` and publish (into the bank of the step's
 //! parity), waits at one barrier, then applies and, at a recorded point, records them. One barrier
 //! per step suffices because of the two banks: a thread can publish step `k + 1` only after every
