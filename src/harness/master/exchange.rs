@@ -224,6 +224,17 @@ pub(crate) struct Banks<'a> {
     lines_per_bank: usize,
 }
 
+impl Banks<'static> {
+    /// No slots: for steppers that exchange nothing (tests of the parallel master).
+    #[cfg(test)]
+    pub fn none() -> Self {
+        Banks {
+            lines: &[],
+            lines_per_bank: 0,
+        }
+    }
+}
+
 impl<'a> Banks<'a> {
     /// The bank of step parity `parity` (its lowest bit).
     pub fn of(&self, parity: u64) -> Bank<'a> {

@@ -27,7 +27,7 @@ use super::super::backend::StepOutcome;
 use super::super::error::{HarnessError, Result};
 use super::super::instance::Instance;
 use super::super::simulation::{Experiment, Recorder, Schedule};
-use super::exchange::{Banks, Links};
+use super::exchange::{Bank, Banks, Links};
 
 /// Steps the serial master runs first, timing each component, before the threads take over.
 pub const CALIBRATION_STEPS: u64 = 50;
@@ -59,8 +59,10 @@ pub(super) fn partition(costs: &[Duration], threads: usize) -> Vec<Vec<usize>> {
 /// A barrier for a fixed number of threads that spins, then yields, while it waits. Each thread
 /// announces the rounds it has reached in a counter of its own (on its own cache line) and waits
 /// until every other counter has reached the same round: one cache-line transfer per pair of
-/// threads and round, no read-modify-write. It is abandoned (every wait returns `false`) once a
-/// thread leaves the run without waiting.
+/// threads and round, no read-modify-write. With its round a thread casts a vote (to stop the
+/// run), and every thread learns whether anyone voted in that round: a decision all threads take
+/// at the same round. It is abandoned (every wait returns `None`) once a thread leaves the run
+/// without waiting.
 struct SpinBarrier {
     reached: Box<[CachePadded<AtomicU64>]>,
     abandoned: AtomicBool,
@@ -76,23 +78,31 @@ impl SpinBarrier {
         }
     }
 
-    /// Thread `me` has reached `round` (1, 2, … for its successive waits) and waits for every
-    /// other thread to reach it; `false` if the barrier was abandoned.
-    fn wait(&self, me: usize, round: u64) -> bool {
-        self.reached[me].store(round, Ordering::Release);
+    /// Thread `me` has reached `round` (1, 2, … for its successive waits) with `vote` and waits
+    /// for every other thread to reach it; whether any thread voted in this round, `None` if
+    /// the barrier was abandoned.
+    fn wait(&self, me: usize, round: u64, vote: bool) -> Option<bool> {
+        self.reached[me].store(round << 1 | u64::from(vote), Ordering::Release);
+        let mut any = vote;
         for (other, reached) in self.reached.iter().enumerate() {
             if other == me {
                 continue;
             }
             let backoff = Backoff::new();
-            while reached.load(Ordering::Acquire) < round {
+            let seen = loop {
+                let seen = reached.load(Ordering::Acquire);
+                if seen >> 1 >= round {
+                    break seen;
+                }
                 if self.abandoned.load(Ordering::Acquire) {
-                    return false;
+                    return None;
                 }
                 backoff.snooze();
-            }
+            };
+            // A thread already in the next round did not vote in this one (a vote ends the run).
+            any |= seen >> 1 == round && seen & 1 == 1;
         }
-        !self.abandoned.load(Ordering::Acquire)
+        (!self.abandoned.load(Ordering::Acquire)).then_some(any)
     }
 }
 
@@ -107,12 +117,10 @@ impl Drop for AbandonOnUnwind<'_> {
     }
 }
 
-/// What the threads share besides the slots.
+/// What the threads share besides the slots. A thread that fails or whose component ends the
+/// run records why here and votes to stop at the next barrier, so all leave at the same step.
 struct Control {
     barrier: SpinBarrier,
-    /// Set before the barrier by a thread that failed or whose component ended the run; read by
-    /// every thread after it, so all leave at the same step.
-    stop: AtomicBool,
     failure: Mutex<Option<HarnessError>>,
     terminated_at: Mutex<Option<f64>>,
 }
@@ -121,21 +129,50 @@ impl Control {
     fn fail(&self, error: HarnessError) {
         let mut failure = self.failure.lock().unwrap_or_else(|p| p.into_inner());
         failure.get_or_insert(error);
-        self.stop.store(true, Ordering::Release);
     }
 
     fn terminate(&self, at: f64) {
         let mut terminated = self.terminated_at.lock().unwrap_or_else(|p| p.into_inner());
         *terminated = Some(terminated.map_or(at, |t: f64| t.min(at)));
-        self.stop.store(true, Ordering::Release);
     }
 }
 
-/// One component as a thread sees it.
+/// What a thread does with one of its components.
+pub(super) trait Stepper {
+    /// `doStep(t, h)`, then (unless it ended the run) publish the outputs into `bank`.
+    fn step(&mut self, t: f64, h: f64, bank: Bank<'_>) -> Result<StepOutcome>;
+    /// Apply the inputs from `bank`.
+    fn apply(&mut self, bank: Bank<'_>) -> Result<()>;
+    /// Read the recorded variables into their columns of `row`.
+    fn record(&mut self, row: &mut [f64]) -> Result<()>;
+}
+
+/// One component of the system as a thread sees it.
 pub(super) struct Member<'a> {
     pub instance: &'a mut Instance,
     pub links: &'a mut Links,
     pub recorder: Option<&'a mut Recorder>,
+}
+
+impl Stepper for Member<'_> {
+    fn step(&mut self, t: f64, h: f64, bank: Bank<'_>) -> Result<StepOutcome> {
+        let outcome = self.instance.do_step(t, h)?;
+        if !matches!(outcome, StepOutcome::Terminated { .. }) {
+            self.links.publish(self.instance, bank)?;
+        }
+        Ok(outcome)
+    }
+
+    fn apply(&mut self, bank: Bank<'_>) -> Result<()> {
+        self.links.apply(self.instance, bank).map(|_| ())
+    }
+
+    fn record(&mut self, row: &mut [f64]) -> Result<()> {
+        match self.recorder.as_deref_mut() {
+            Some(recorder) => recorder.read(self.instance, row),
+            None => Ok(()),
+        }
+    }
 }
 
 /// The steps to run and where to record.
@@ -167,20 +204,20 @@ pub(super) struct Outcome {
 
 /// Runs `plan` with one thread per group (the calling thread takes the first);
 /// `progress(done)` is called by the calling thread after every step.
-pub(super) fn run(
-    groups: Vec<Vec<Member<'_>>>,
+pub(super) fn run<S: Stepper + Send>(
+    groups: Vec<Vec<S>>,
     banks: Banks<'_>,
     plan: Plan,
-    mut progress: impl FnMut(u64),
+    progress: impl FnMut(u64),
 ) -> Result<Outcome> {
     let control = Control {
         barrier: SpinBarrier::new(groups.len()),
-        stop: AtomicBool::new(false),
         failure: Mutex::new(None),
         terminated_at: Mutex::new(None),
     };
     let mut groups = groups.into_iter();
     let mut first = groups.next().unwrap_or_default();
+    let mut progress = progress;
     let (rows, steps_done) = std::thread::scope(|scope| {
         let workers: Vec<_> = groups
             .enumerate()
@@ -220,9 +257,9 @@ pub(super) fn run(
 }
 
 /// Thread `me`'s loop over the steps of `plan`; returns its recorded rows and the steps done.
-fn run_group(
+fn run_group<S: Stepper>(
     me: usize,
-    members: &mut [Member<'_>],
+    members: &mut [S],
     banks: Banks<'_>,
     plan: Plan,
     control: &Control,
@@ -237,41 +274,47 @@ fn run_group(
             .saturating_mul(plan.width),
     );
     let mut done = plan.first;
+    // This thread failed after the last barrier (applying or recording).
+    let mut failed = false;
     while done < plan.schedule.steps {
         let t = plan.experiment.point(done, plan.schedule);
         let h = plan.experiment.point(done + 1, plan.schedule) - t;
         let bank = banks.of(done + 1);
-        if !control.stop.load(Ordering::Relaxed) {
+        let mut stop = failed;
+        if !failed {
             for m in members.iter_mut() {
-                match m.instance.do_step(t, h) {
-                    Ok(StepOutcome::Terminated { at }) => control.terminate(at),
-                    Ok(_) => {
-                        if let Err(e) = m.links.publish(m.instance, bank) {
-                            control.fail(e);
-                        }
+                match m.step(t, h, bank) {
+                    Ok(StepOutcome::Terminated { at }) => {
+                        control.terminate(at);
+                        stop = true;
                     }
-                    Err(e) => control.fail(e),
+                    Ok(_) => {}
+                    Err(e) => {
+                        control.fail(e);
+                        stop = true;
+                    }
                 }
             }
         }
         let round = done - plan.first + 1;
-        if !control.barrier.wait(me, round) || control.stop.load(Ordering::Acquire) {
-            break;
+        match control.barrier.wait(me, round, stop) {
+            Some(false) => {}
+            Some(true) | None => break,
         }
         done += 1;
         for m in members.iter_mut() {
-            if let Err(e) = m.links.apply(m.instance, bank) {
+            if let Err(e) = m.apply(bank) {
                 control.fail(e);
+                failed = true;
             }
         }
         if plan.recorded(done) {
             let start = rows.len();
             rows.resize(start + plan.width, 0.0);
             for m in members.iter_mut() {
-                if let Some(recorder) = m.recorder.as_deref_mut() {
-                    if let Err(e) = recorder.read(m.instance, &mut rows[start..]) {
-                        control.fail(e);
-                    }
+                if let Err(e) = m.record(&mut rows[start..]) {
+                    control.fail(e);
+                    failed = true;
                 }
             }
         }
@@ -283,6 +326,129 @@ fn run_group(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::atomic::AtomicU64 as Counter;
+
+    /// A component that counts its calls, fails or ends the run at a given step, and records
+    /// its number into its column.
+    struct Fake<'a> {
+        column: usize,
+        steps: u64,
+        fail_at: Option<u64>,
+        terminate_at: Option<u64>,
+        calls: &'a Counter,
+    }
+
+    impl<'a> Fake<'a> {
+        fn new(column: usize, calls: &'a Counter) -> Self {
+            Self {
+                column,
+                steps: 0,
+                fail_at: None,
+                terminate_at: None,
+                calls,
+            }
+        }
+    }
+
+    impl Stepper for Fake<'_> {
+        fn step(&mut self, t: f64, _h: f64, _bank: Bank<'_>) -> Result<StepOutcome> {
+            self.calls.fetch_add(1, Ordering::Relaxed);
+            self.steps += 1;
+            if self.fail_at == Some(self.steps) {
+                return Err(HarnessError::InvalidArgument(format!(
+                    "component {} failed",
+                    self.column
+                )));
+            }
+            if self.terminate_at == Some(self.steps) {
+                return Ok(StepOutcome::Terminated { at: t });
+            }
+            Ok(StepOutcome::Completed)
+        }
+
+        fn apply(&mut self, _bank: Bank<'_>) -> Result<()> {
+            Ok(())
+        }
+
+        fn record(&mut self, row: &mut [f64]) -> Result<()> {
+            row[self.column] = (self.column * 1000) as f64 + self.steps as f64;
+            Ok(())
+        }
+    }
+
+    fn plan(steps: u64, record_every: u64, width: usize) -> Plan {
+        Plan {
+            experiment: Experiment {
+                start: 0.0,
+                stop: steps as f64 * 0.5,
+                step: 0.5,
+                tolerance: None,
+            },
+            schedule: Schedule {
+                steps,
+                ends_at_stop: true,
+            },
+            first: 0,
+            record_every,
+            width,
+        }
+    }
+
+    #[test]
+    fn every_thread_records_the_same_points_in_its_own_columns() {
+        let calls = Counter::new(0);
+        let groups = vec![
+            vec![Fake::new(0, &calls), Fake::new(2, &calls)],
+            vec![Fake::new(1, &calls)],
+            vec![Fake::new(3, &calls)],
+        ];
+        let mut reported = Vec::new();
+        let outcome = run(groups, Banks::none(), plan(100, 7, 4), |d| reported.push(d)).unwrap();
+        assert_eq!(outcome.steps_done, 100);
+        assert_eq!(outcome.terminated_at, None);
+        assert_eq!(calls.load(Ordering::Relaxed), 400);
+        assert_eq!(reported, (1..=100).collect::<Vec<_>>());
+        let recorded: Vec<u64> = (1..=100).filter(|d| d % 7 == 0 || *d == 100).collect();
+        let columns = [vec![0, 2], vec![1], vec![3]];
+        for (rows, columns) in outcome.rows.iter().zip(columns) {
+            assert_eq!(rows.len(), recorded.len() * 4);
+            for (row, done) in rows.chunks(4).zip(&recorded) {
+                for &c in &columns {
+                    assert_eq!(row[c], (c * 1000) as f64 + *done as f64);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_failure_in_one_thread_stops_every_thread_at_that_step_with_its_error() {
+        let calls = Counter::new(0);
+        let mut failing = Fake::new(1, &calls);
+        failing.fail_at = Some(37);
+        let groups = vec![vec![Fake::new(0, &calls)], vec![failing]];
+        let error = run(groups, Banks::none(), plan(100, 1, 2), |_| {})
+            .err()
+            .expect("the failure comes back");
+        assert!(error.to_string().contains("component 1 failed"), "{error}");
+        // Both stepped 37 times: nobody went on after the failing step.
+        assert_eq!(calls.load(Ordering::Relaxed), 74);
+    }
+
+    #[test]
+    fn a_component_that_ends_the_run_ends_it_for_every_thread() {
+        let calls = Counter::new(0);
+        let mut ending = Fake::new(0, &calls);
+        ending.terminate_at = Some(20);
+        let groups = vec![vec![Fake::new(1, &calls)], vec![ending]];
+        let outcome = run(groups, Banks::none(), plan(100, 1, 2), |_| {}).unwrap();
+        // Step 20 (from t = 9.5) did not complete: 19 steps done, the run ended at 9.5.
+        assert_eq!(outcome.steps_done, 19);
+        assert_eq!(outcome.terminated_at, Some(9.5));
+        assert_eq!(calls.load(Ordering::Relaxed), 40);
+        for rows in &outcome.rows {
+            assert_eq!(rows.len(), 19 * 2);
+        }
+    }
 
     fn ms(v: &[u64]) -> Vec<Duration> {
         v.iter().map(|&m| Duration::from_millis(m)).collect()
@@ -317,17 +483,19 @@ mod tests {
                 s.spawn(move || {
                     for round in 0..1000 {
                         counter.fetch_add(1, Ordering::SeqCst);
-                        assert!(barrier.wait(me, 2 * round + 1));
+                        assert_eq!(barrier.wait(me, 2 * round + 1, false), Some(false));
                         // Nobody has started the next round before everyone finished this one.
                         let seen = counter.load(Ordering::SeqCst);
                         assert!((3 * (round + 1)..3 * (round + 2)).contains(&seen));
-                        assert!(barrier.wait(me, 2 * round + 2));
+                        assert_eq!(barrier.wait(me, 2 * round + 2, false), Some(false));
                     }
+                    // A vote ends the run: every thread learns of it in the same round.
+                    assert_eq!(barrier.wait(me, 2001, me == 2), Some(true));
                 });
             }
         });
         let lonely = SpinBarrier::new(2);
         lonely.abandoned.store(true, Ordering::Release);
-        assert!(!lonely.wait(0, 1));
+        assert_eq!(lonely.wait(0, 1, false), None);
     }
 }
