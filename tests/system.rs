@@ -501,23 +501,30 @@ fn recording_every_tenth_point_keeps_those_points_exactly() {
         ..MasterOptions::default()
     };
     let sparse = simulate_system(&system, &mut cache, &master, |_, _| {}).unwrap();
+    assert_every_nth_row(&sparse, &full, 10, "recorded every 10th step");
+}
+
+/// `sub` holds every `every`-th row of `full` and its last one, bit for bit.
+fn assert_every_nth_row(sub: &SimulationResult, full: &SimulationResult, every: u64, what: &str) {
     let columns = full.names.len();
     let last = full.times.len() - 1;
-    let expected: Vec<usize> = (0..=last).filter(|i| i % 10 == 0 || *i == last).collect();
-    assert_eq!(sparse.times.len(), expected.len());
+    let expected: Vec<usize> = (0..=last)
+        .filter(|i| *i as u64 % every == 0 || *i == last)
+        .collect();
+    assert_eq!(sub.times.len(), expected.len(), "{what}");
     for (row, &i) in expected.iter().enumerate() {
         assert_eq!(
-            sparse.times[row].to_bits(),
+            sub.times[row].to_bits(),
             full.times[i].to_bits(),
-            "row {row}"
+            "{what}: row {row}"
         );
-        let got = &sparse.values[row * columns..(row + 1) * columns];
+        let got = &sub.values[row * columns..(row + 1) * columns];
         let want = &full.values[i * columns..(i + 1) * columns];
         for (k, (g, w)) in got.iter().zip(want).enumerate() {
             assert_eq!(
                 g.to_bits(),
                 w.to_bits(),
-                "t = {}: {}",
+                "{what}: t = {}: {}",
                 full.times[i],
                 full.names[k]
             );
@@ -531,7 +538,6 @@ fn recording_every_tenth_point_keeps_those_points_exactly() {
 #[test]
 fn jacobi_on_several_threads_equals_the_serial_run_bit_for_bit() {
     let full = run(Method::Gain, Coupling::Jacobi, DRIVE_INTERNAL_STEP);
-    let columns = full.names.len();
     let mut cache = FmuCache::new();
     let system = robot_system(fmus(), &mut cache, &RobotOptions::new(Method::Gain)).unwrap();
     for (threads, every) in [(2, 1), (3, 7), (5, 1), (8, 13)] {
@@ -544,30 +550,14 @@ fn jacobi_on_several_threads_equals_the_serial_run_bit_for_bit() {
         let mut reported = Vec::new();
         let parallel =
             simulate_system(&system, &mut cache, &master, |done, _| reported.push(done)).unwrap();
-        let last = full.times.len() - 1;
-        let expected: Vec<usize> = (0..=last)
-            .filter(|i| *i as u64 % every == 0 || *i == last)
-            .collect();
-        assert_eq!(parallel.times.len(), expected.len(), "{threads} threads");
-        assert_eq!(
-            reported.last(),
-            Some(&(last as u64)),
-            "progress reaches the end"
+        let last = full.times.len() as u64 - 1;
+        assert_eq!(reported.last(), Some(&last), "progress reaches the end");
+        assert_every_nth_row(
+            &parallel,
+            &full,
+            every,
+            &format!("{threads} threads, every {every}"),
         );
-        for (row, &i) in expected.iter().enumerate() {
-            assert_eq!(parallel.times[row].to_bits(), full.times[i].to_bits());
-            let got = &parallel.values[row * columns..(row + 1) * columns];
-            let want = &full.values[i * columns..(i + 1) * columns];
-            for (k, (g, w)) in got.iter().zip(want).enumerate() {
-                assert_eq!(
-                    g.to_bits(),
-                    w.to_bits(),
-                    "{threads} threads, every {every}: t = {}: {}",
-                    full.times[i],
-                    full.names[k]
-                );
-            }
-        }
         assert!(parallel.terminated_at.is_none());
     }
 }
