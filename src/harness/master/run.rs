@@ -197,6 +197,12 @@ impl Master {
 
     /// One communication step with the chosen coupling, then the transfer after it.
     pub fn step(&mut self) -> Result<()> {
+        self.step_timed(None)
+    }
+
+    /// [`Master::step`]; with `costs`, adds each component's time (its transfers and its step)
+    /// to its entry.
+    fn step_timed(&mut self, mut costs: Option<&mut [Duration]>) -> Result<()> {
         if self.is_done() {
             return Err(HarnessError::InvalidArgument(
                 "the run has ended: no step after the stop time".into(),
@@ -207,61 +213,31 @@ impl Master {
         let h = next - t;
         for c in 0..self.instances.len() {
             if self.coupling == Coupling::GaussSeidel {
-                self.exchange.transfer_into(c, &mut self.instances)?;
+                timed(&mut costs, c, || {
+                    self.exchange.transfer_into(c, &mut self.instances)
+                })?;
             }
-            if let StepOutcome::Terminated { at } = self.instances[c].do_step(t, h)? {
+            let outcome = timed(&mut costs, c, || self.instances[c].do_step(t, h))?;
+            if let StepOutcome::Terminated { at } = outcome {
                 self.terminated_at = Some(at);
             }
         }
         if self.terminated_at.is_some() {
             return Ok(());
         }
-        self.exchange.transfer_all(&mut self.instances)?;
-        self.steps_done += 1;
-        self.time = next;
-        Ok(())
-    }
-
-    /// A [`Coupling::Jacobi`] step as [`Master::step`] makes it, adding each component's time
-    /// (its step, publication and application) to `costs`.
-    fn timed_jacobi_step(&mut self, costs: &mut [Duration]) -> Result<()> {
-        let t = self.time;
-        let next = self.experiment.point(self.steps_done + 1, self.schedule);
-        for (c, cost) in costs.iter_mut().enumerate() {
-            let clock = Instant::now();
-            if let StepOutcome::Terminated { at } = self.instances[c].do_step(t, next - t)? {
-                self.terminated_at = Some(at);
-            }
-            *cost += clock.elapsed();
+        // The transfer of every connection: all outputs read before any input is set.
+        for c in 0..self.instances.len() {
+            timed(&mut costs, c, || {
+                self.exchange.publish(c, &mut self.instances, 0)
+            })?;
         }
-        if self.terminated_at.is_some() {
-            return Ok(());
-        }
-        for (c, cost) in costs.iter_mut().enumerate() {
-            let clock = Instant::now();
-            self.exchange.publish(c, &mut self.instances, 0)?;
-            *cost += clock.elapsed();
-        }
-        for (c, cost) in costs.iter_mut().enumerate() {
-            let clock = Instant::now();
-            self.exchange.apply(c, &mut self.instances, 0)?;
-            *cost += clock.elapsed();
+        for c in 0..self.instances.len() {
+            timed(&mut costs, c, || {
+                self.exchange.apply(c, &mut self.instances, 0)
+            })?;
         }
         self.steps_done += 1;
         self.time = next;
-        Ok(())
-    }
-
-    /// Like [`Master::record`], adding each recorded component's time to `costs`.
-    fn timed_record(&mut self, row: &mut Vec<f64>, costs: &mut [Duration]) -> Result<()> {
-        let start = row.len();
-        row.resize(start + self.columns.len(), 0.0);
-        for r in &mut self.recorders {
-            let clock = Instant::now();
-            r.recorder
-                .read(&mut self.instances[r.component], &mut row[start..])?;
-            costs[r.component] += clock.elapsed();
-        }
         Ok(())
     }
 
@@ -339,11 +315,22 @@ impl Master {
 
     /// Appends the recorded variables at the current point to `row`.
     pub fn record(&mut self, row: &mut Vec<f64>) -> Result<()> {
+        self.record_timed(row, None)
+    }
+
+    /// [`Master::record`]; with `costs`, adds each recorded component's time to its entry.
+    fn record_timed(
+        &mut self,
+        row: &mut Vec<f64>,
+        mut costs: Option<&mut [Duration]>,
+    ) -> Result<()> {
         let start = row.len();
         row.resize(start + self.columns.len(), 0.0);
         for r in &mut self.recorders {
-            r.recorder
-                .read(&mut self.instances[r.component], &mut row[start..])?;
+            timed(&mut costs, r.component, || {
+                r.recorder
+                    .read(&mut self.instances[r.component], &mut row[start..])
+            })?;
         }
         Ok(())
     }
@@ -359,6 +346,19 @@ impl Master {
     /// Everything the components logged so far.
     pub fn log(&self) -> Vec<super::super::logger::LogMessage> {
         self.instances.iter().flat_map(Instance::log).collect()
+    }
+}
+
+/// `f()`, its time added to `costs[c]` when costs are kept.
+fn timed<T>(costs: &mut Option<&mut [Duration]>, c: usize, f: impl FnOnce() -> T) -> T {
+    match costs {
+        Some(costs) => {
+            let clock = Instant::now();
+            let result = f();
+            costs[c] += clock.elapsed();
+            result
+        }
+        None => f(),
     }
 }
 
@@ -439,22 +439,14 @@ pub fn simulate_system(
             })?;
             break;
         }
-        if calibrating {
-            master.timed_jacobi_step(&mut costs)?;
-        } else {
-            master.step()?;
-        }
+        master.step_timed(calibrating.then_some(&mut costs[..]))?;
         if master.terminated_at.is_some() {
             break;
         }
         let (done, _) = master.progress();
         if done % every_record == 0 || master.is_done() {
             times.push(master.time());
-            if calibrating {
-                master.timed_record(&mut values, &mut costs)?;
-            } else {
-                master.record(&mut values)?;
-            }
+            master.record_timed(&mut values, calibrating.then_some(&mut costs[..]))?;
         }
         if done % every == 0 || done == total {
             progress(done, total);
