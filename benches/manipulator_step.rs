@@ -2,6 +2,9 @@
 //! in follow mode alone and with the exchange of a co-simulation step (x_ref, y_ref, phi_ref in;
 //! θ1..3, δ, err_xy, gamma out), and in trajectory mode alone. Target: ≤ 1 µs per step.
 //!
+//! The drive FMU as the system run calls it (set position_ref and velocity_ff, doStep, get
+//! position_meas), and each of those calls alone: what one FMI call costs besides its work.
+//!
 //! `cargo bench --bench manipulator_step` (packages the FMUs from the library built for it).
 
 use std::hint::black_box;
@@ -10,7 +13,9 @@ use std::path::PathBuf;
 use criterion::{criterion_group, criterion_main, Criterion};
 use prrr::fmi::package::{package_all, Target};
 use prrr::harness::{Fmu, Instance, Logging};
+use prrr::models::drive::vr as drive_vr;
 use prrr::models::manipulator::variables::vr;
+use prrr::system::robot::DRIVE_INTERNAL_STEP;
 
 /// The manipulator FMUs (FMI 2, FMI 3), packaged into a temporary folder.
 fn packaged(dir: &std::path::Path) -> [PathBuf; 2] {
@@ -29,6 +34,56 @@ fn packaged(dir: &std::path::Path) -> [PathBuf; 2] {
     ["fmi2", "fmi3"].map(|v| dir.join(format!("manipulator-{v}.fmu")))
 }
 
+/// One drive's part of a system step, and its calls alone.
+fn bench_drive(c: &mut Criterion, version: &str, fmu: &Fmu) {
+    let h = 1e-3;
+    let inputs = [drive_vr::POSITION_REF, drive_vr::VELOCITY_FF];
+    let output = [drive_vr::POSITION_MEAS];
+    let mut measured = [0.0];
+    let mut d = initialized_drive(fmu);
+    let (mut t, mut k) = (0.0, 0u32);
+    c.bench_function(&format!("drive {version} set 2 + doStep + get 1"), |b| {
+        b.iter(|| {
+            // A slow ramp: the axis moves every step.
+            let r = f64::from(k % 1000) * 1e-4;
+            d.set_real(&inputs, &[r, 0.1]).unwrap();
+            d.do_step(t, h).unwrap();
+            d.get_real(&output, &mut measured).unwrap();
+            black_box(&measured);
+            t += h;
+            k += 1;
+        })
+    });
+    let mut d = initialized_drive(fmu);
+    let mut t = 0.0;
+    c.bench_function(&format!("drive {version} doStep"), |b| {
+        b.iter(|| {
+            d.do_step(black_box(t), h).unwrap();
+            t += h;
+        })
+    });
+    c.bench_function(&format!("drive {version} set 2"), |b| {
+        b.iter(|| d.set_real(&inputs, black_box(&[0.1, 0.0])).unwrap())
+    });
+    c.bench_function(&format!("drive {version} get 1"), |b| {
+        b.iter(|| {
+            d.get_real(&output, &mut measured).unwrap();
+            black_box(&measured);
+        })
+    });
+}
+
+/// A drive with the system run's internal step.
+fn initialized_drive(fmu: &Fmu) -> Instance {
+    let mut d = fmu.instantiate("bench", Logging::Off).unwrap();
+    d.set_real(&[drive_vr::INTERNAL_STEP], &[DRIVE_INTERNAL_STEP])
+        .unwrap();
+    d.setup_experiment(0.0, None, None).unwrap();
+    d.enter_initialization_mode().unwrap();
+    d.exit_initialization_mode().unwrap();
+    d
+}
+
 fn initialized(fmu: &Fmu, operating_mode: i32) -> Instance {
     let mut m = fmu.instantiate("bench", Logging::Off).unwrap();
     m.set_integer(&[vr::OPERATING_MODE], &[operating_mode])
@@ -43,6 +98,8 @@ fn bench(c: &mut Criterion) {
     let dir = tempfile::tempdir().unwrap();
     let h = 1e-3;
     for (version, path) in ["fmi2", "fmi3"].into_iter().zip(packaged(dir.path())) {
+        let drive = Fmu::open(dir.path().join(format!("drive-{version}.fmu"))).unwrap();
+        bench_drive(c, version, &drive);
         let fmu = Fmu::open(path).unwrap();
 
         let mut m = initialized(&fmu, 1);

@@ -2,13 +2,14 @@
 //! and the FMU-state framing. The `fmi2` / `fmi3` layers translate C types, guard the call order
 //! with their allowed-state tables and call into this.
 
+use super::access::set_refusal;
 use super::logger::Logger;
 use super::model::{Model, ModelContext, ModelError};
 use super::registry::Prepared;
 use super::state::{Reader, Writer, FORMAT_VERSION, MAGIC};
 use super::status::Status;
 use super::values::Values;
-use super::variables::{Causality, Initial, ValueRef, VarType, Variability, Variable};
+use super::variables::{Causality, ValueRef, VarType, Variable};
 
 /// The instance's mode; each is one bit so that allowed-state tables are bitmasks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -294,40 +295,10 @@ impl Instance {
         prepared.variable(vr).expect("looked up before")
     }
 
-    /// Why `v` cannot be set in the current mode, if it cannot.
-    fn set_refusal(&self, v: &Variable) -> Option<&'static str> {
-        use Causality as C;
-        match v.causality {
-            C::Output => return Some("outputs cannot be set"),
-            C::CalculatedParameter => return Some("calculated parameters cannot be set"),
-            C::Local => return Some("local variables cannot be set"),
-            C::Independent => return Some("the independent variable cannot be set"),
-            C::Parameter | C::Input => {}
-        }
-        if v.variability == Variability::Constant {
-            return Some("constants cannot be set");
-        }
-        let initial_known = matches!(
-            v.initial_or_default(),
-            Some(Initial::Exact | Initial::Approx)
-        );
-        match self.mode {
-            Mode::Instantiated | Mode::InitializationMode
-                if initial_known || v.causality == C::Input =>
-            {
-                None
-            }
-            Mode::StepMode if v.causality == C::Input => None,
-            Mode::StepMode if v.variability == Variability::Tunable => None,
-            Mode::StepMode => Some("fixed parameters cannot be set after initialization"),
-            _ => Some("values cannot be set in this mode"),
-        }
-    }
-
     /// Checks one value to be set; `x` is the value as a number for range checks (`None` for
     /// Booleans).
     fn check_set(&self, function: &str, v: &Variable, x: Option<f64>) -> Result<(), Status> {
-        if let Some(why) = self.set_refusal(v) {
+        if let Some(why) = set_refusal(v, self.mode) {
             return Err(self.fail(
                 Status::Error,
                 &format!(
@@ -361,14 +332,6 @@ impl Instance {
         Ok(())
     }
 
-    /// A tunable parameter set in step mode is an event worth logging.
-    fn note_set(&self, v: &Variable) {
-        if self.mode == Mode::StepMode && v.causality == Causality::Parameter {
-            self.log
-                .event(&format!("tunable parameter `{}` changed", v.name));
-        }
-    }
-
     /// Reads `vrs` into `out` (same length); `read` maps a checked variable to its value.
     fn get<T>(
         &mut self,
@@ -381,10 +344,16 @@ impl Instance {
         if let Err(s) = self.refresh() {
             return s;
         }
-        for vr in vrs {
-            if let Err(s) = self.lookup(function, *vr, ty) {
-                return s;
-            }
+        let access = &self.prepared.access;
+        if let Some(&vr) = vrs.iter().find(|&&vr| access.get(vr).ty != Some(ty)) {
+            return match self.lookup(function, vr, ty) {
+                Err(status) => status,
+                // The access table and the lookup disagree: a bug, but refused all the same.
+                Ok(_) => self.fail(
+                    Status::Error,
+                    &format!("{function}: value reference {vr} cannot be read"),
+                ),
+            };
         }
         self.model.complete_outputs(&mut self.values, Some(vrs));
         for (o, vr) in out.iter_mut().zip(vrs) {
@@ -436,23 +405,43 @@ impl Instance {
         as_number: impl Fn(T) -> Option<f64>,
         write: impl Fn(&mut Values, ValueRef, T),
     ) -> Status {
-        for (vr, x) in vrs.iter().zip(vals) {
-            let v = match self.lookup(function, *vr, ty) {
-                Ok(v) => v,
-                Err(s) => return s,
-            };
-            if let Err(s) = self.check_set(function, v, as_number(*x)) {
-                return s;
-            }
+        let prepared: &'static Prepared = self.prepared;
+        let mode = self.mode;
+        let refused = vrs
+            .iter()
+            .zip(vals)
+            .position(|(&vr, &x)| !prepared.access.get(vr).admits(ty, mode, as_number(x)));
+        if let Some(k) = refused {
+            return self.refuse_set(function, ty, vrs[k], as_number(vals[k]));
         }
-        for (vr, x) in vrs.iter().zip(vals) {
-            write(&mut self.values, *vr, *x);
-            self.note_set(self.prepared_variable(*vr));
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            write(&mut self.values, vr, x);
+            if mode == Mode::StepMode && prepared.access.get(vr).logged_in_step_mode {
+                let name = self.prepared_variable(vr).name;
+                self.log
+                    .event(&format!("tunable parameter `{name}` changed"));
+            }
         }
         if !vrs.is_empty() {
             self.dirty = true;
         }
         Status::Ok
+    }
+
+    /// Logs why setting `vr` to `x` is refused (the checks the access table stands for).
+    #[cold]
+    fn refuse_set(&self, function: &str, ty: VarType, vr: ValueRef, x: Option<f64>) -> Status {
+        let checked = self
+            .lookup(function, vr, ty)
+            .and_then(|v| self.check_set(function, v, x));
+        match checked {
+            Err(status) => status,
+            // The access table and the checks disagree: a bug, but refused all the same.
+            Ok(()) => self.fail(
+                Status::Error,
+                &format!("{function}: value reference {vr} cannot be set now"),
+            ),
+        }
     }
 
     pub fn set_f64(&mut self, function: &str, vrs: &[ValueRef], vals: &[f64]) -> Status {

@@ -8,6 +8,7 @@
 //! | [`description`] | both `modelDescription.xml` and their GUID / instantiation token |
 //! | [`registry`] | the models this library carries, prepared once |
 //! | [`instance`] | one instance: modes, checks, time, derivatives, FMU-state framing |
+//! | [`access`] | per value reference, what get and set check (derived from the table) |
 //! | [`values`], [`state`] | value store; versioned byte format of FMU states |
 //! | [`logger`], [`status`] | logging through the importer's callback; call status |
 //! | [`ffi`], [`common`], [`resources`] | panic boundary and C helpers shared by both ABIs |
@@ -18,6 +19,7 @@
 //! model by GUID / instantiation token, and each FMU ships the same binary named after its
 //! `modelIdentifier`. `unsafe` code exists only in this module tree.
 
+pub mod access;
 pub(crate) mod common;
 pub mod description;
 pub mod ffi;

@@ -7,6 +7,7 @@
 
 use std::sync::OnceLock;
 
+use super::access::AccessTable;
 use super::description::{render, FmiVersion, Rendered};
 use super::model::{ModelEntry, ModelInfo};
 use super::values::Values;
@@ -20,6 +21,8 @@ pub struct Prepared {
     pub variables: Vec<Variable>,
     /// Value reference → position in `variables`.
     by_vr: Vec<Option<u16>>,
+    /// Value reference → what get and set check.
+    pub access: AccessTable,
     pub fmi2: Rendered,
     pub fmi3: Rendered,
     /// Start values.
@@ -43,6 +46,7 @@ impl Prepared {
             fmi2: render(info, &variables, FmiVersion::Fmi2),
             fmi3: render(info, &variables, FmiVersion::Fmi3),
             start_values: Values::from_table(&variables),
+            access: AccessTable::new(&variables),
             variables,
             by_vr,
         })
