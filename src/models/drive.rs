@@ -324,8 +324,10 @@ struct Params {
     dt: f64,
     quantum: f64,
     modulo: f64,
-    /// 1/inertia, 1/T_i and 1/coulomb_velocity: the step multiplies.
+    /// 1/inertia, 1/T_i, 1/coulomb_velocity, 1/dt and 1/quantum: the step multiplies.
     inv_inertia: f64,
+    inv_quantum: f64,
+    inv_dt: f64,
     inv_ti: f64,
     inv_coulomb_velocity: f64,
 }
@@ -356,8 +358,10 @@ impl Params {
             ti: v.f64(vr::INTEGRAL_TIME),
             dt: v.f64(vr::INTERNAL_STEP),
             quantum: quantum(v),
+            inv_quantum: 1.0 / quantum(v),
             modulo: v.f64(vr::POSITION_MODULO),
             inv_inertia: 1.0 / inertia,
+            inv_dt: 1.0 / v.f64(vr::INTERNAL_STEP),
             inv_ti: 1.0 / v.f64(vr::INTEGRAL_TIME),
             inv_coulomb_velocity: 1.0 / v.f64(vr::COULOMB_VELOCITY),
         }
@@ -405,11 +409,20 @@ fn position_error(error: f64, modulo: f64) -> f64 {
 /// tanh(x) from one `exp` instead of libm's `tanh` (twice as fast here): (1 − e)/(1 + e) with
 /// e = exp(−2|x|), the sign of x restored. Its absolute error is below 2.3·10⁻¹⁶ (one unit in
 /// the last place of 1), which is what the friction effort F_c·tanh needs.
+///
+/// From |x| = [`TANH_SATURATION`] on, e < 2⁻⁵⁴ vanishes against 1 and the formula gives ±1
+/// exactly, so the `exp` is skipped there: the friction of a moving axis costs no call.
 #[inline]
 fn tanh(x: f64) -> f64 {
+    if x.abs() >= TANH_SATURATION {
+        return 1.0f64.copysign(x);
+    }
     let e = (-2.0 * x.abs()).exp();
     ((1.0 - e) / (1.0 + e)).copysign(x)
 }
+
+/// Where the formula of [`tanh`] reaches ±1 exactly (e^(−38) ≈ 3.1·10⁻¹⁷ < 2⁻⁵⁴).
+const TANH_SATURATION: f64 = 19.0;
 
 /// ⌊x⌋ by a round trip through `i64` where x is small enough (every encoder count is),
 /// else libm's. x86-64 without SSE4.1 has no rounding instruction, so `f64::floor` is a call;
@@ -423,6 +436,22 @@ fn floor(x: f64) -> f64 {
         (if t > x { t - 1.0 } else { t }).copysign(x)
     } else {
         x.floor()
+    }
+}
+
+/// The encoder count at `position`: the largest integer c with c·q ≤ position (the product as
+/// computed, so that position_meas = count·quantum never exceeds the position). Found from
+/// position·(1/q), one multiplication instead of a division on the internal step's critical
+/// path, and moved by one where that product rounded across a count.
+#[inline]
+fn count_of(position: f64, q: f64, inv_q: f64) -> f64 {
+    let c = floor(position * inv_q);
+    if c * q > position {
+        c - 1.0
+    } else if (c + 1.0) * q <= position {
+        c + 1.0
+    } else {
+        c
     }
 }
 
@@ -445,6 +474,9 @@ pub struct Drive {
     saturated: bool,
     /// Internal steps done since the start time (the grid index).
     steps: u64,
+    /// ⌊motor_position / quantum⌋, kept with `motor_position` while `params` is known (the
+    /// next internal step and the outputs read it; the division is done once per change).
+    count: f64,
     start_time: f64,
     readme_found: bool,
     /// The checked parameters and the tunable values they were made with (`None` after a
@@ -456,14 +488,14 @@ pub struct Drive {
 const STATE_VERSION: u8 = 1;
 
 impl Drive {
-    fn encoder_count(&self, q: f64) -> f64 {
-        floor(self.motor_position / q)
+    fn encoder_count(&self, q: f64, inv_q: f64) -> f64 {
+        count_of(self.motor_position, q, inv_q)
     }
 
     /// One internal step with inputs `r` (position) and `vff` (velocity feed-forward).
     #[inline]
     fn internal_step(&mut self, p: &Params, r: f64, vff: f64) {
-        let measured = self.encoder_count(p.quantum) * p.quantum;
+        let measured = self.count * p.quantum;
         let velocity_cmd = p.kp * position_error(r - measured, p.modulo) + vff;
         let velocity_error = velocity_cmd - self.velocity;
         let demand = p.kv * (velocity_error + self.integral * p.inv_ti);
@@ -478,6 +510,7 @@ impl Drive {
         // Semi-implicit (symplectic) Euler: velocity first, then position with the new velocity.
         self.velocity += p.dt * (self.effort - friction) * p.inv_inertia;
         self.motor_position += p.dt * self.velocity;
+        self.count = self.encoder_count(p.quantum, p.inv_quantum);
         let half_gap = 0.5 * p.backlash;
         let slack = self.motor_position - self.joint_position;
         if slack > half_gap {
@@ -496,14 +529,21 @@ impl Drive {
                 let p = Params::read(v);
                 p.check()?;
                 self.params = Some((p, key));
+                self.count = self.encoder_count(p.quantum, p.inv_quantum);
                 Ok(p)
             }
         }
     }
 
     fn write_outputs(&self, v: &mut Values) {
-        let q = self.params.map_or_else(|| quantum(v), |(p, _)| p.quantum);
-        let count = self.encoder_count(q);
+        let (q, count) = match self.params {
+            Some((p, _)) => (p.quantum, self.count),
+            // Restored, not stepped yet: no cached count.
+            None => {
+                let q = quantum(v);
+                (q, self.encoder_count(q, 1.0 / q))
+            }
+        };
         let measured = count * q;
         v.set_f64(vr::ENCODER_QUANTUM, q);
         v.set_f64(vr::POSITION_MEAS, measured);
@@ -539,6 +579,7 @@ impl Model for Drive {
             params: Some((p, tunable_key(v))),
             ..Drive::default()
         };
+        self.count = self.encoder_count(p.quantum, p.inv_quantum);
         if !self.readme_found {
             log.event("resources/README.txt not readable (no or unusable resource location)");
         }
@@ -553,7 +594,7 @@ impl Model for Drive {
     fn step(&mut self, v: &mut Values, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
         let p = self.params(v)?;
         let (r, vff) = (v.f64(vr::POSITION_REF), v.f64(vr::VELOCITY_FF));
-        let target = (((t + h - self.start_time) / p.dt) + 1e-6).floor();
+        let target = floor((t + h - self.start_time) * p.inv_dt + 1e-6);
         let target = if target > 0.0 { target as u64 } else { 0 };
         while self.steps < target {
             self.internal_step(&p, r, vff);
@@ -662,6 +703,39 @@ mod tests {
     }
 
     #[test]
+    fn count_is_the_largest_whole_number_of_quanta_not_past_the_position() {
+        let mut x = 0.377_f64;
+        for q in [
+            std::f64::consts::TAU / 3600.0,
+            std::f64::consts::TAU / 131_072.0,
+            1e-6,
+            std::f64::consts::PI / 180.0,
+        ] {
+            let inv_q = 1.0 / q;
+            let mut positions: Vec<f64> = (-2000..2000).map(|k| f64::from(k) * q).collect();
+            positions.extend(
+                positions
+                    .clone()
+                    .iter()
+                    .flat_map(|p| [p.next_up(), p.next_down()]),
+            );
+            for _ in 0..100_000 {
+                x = (x * 3.7 + 0.31).fract();
+                positions.push((x - 0.5) * 20.0);
+            }
+            for p in positions {
+                let c = count_of(p, q, inv_q);
+                assert_eq!(c, c.round(), "whole count at {p:e}");
+                assert!(
+                    c * q <= p && (c + 1.0) * q > p,
+                    "count {c} at {p:e}, q {q:e}"
+                );
+            }
+        }
+        assert!(count_of(f64::NAN, 1e-3, 1e3).is_nan());
+    }
+
+    #[test]
     fn tanh_is_within_one_unit_of_libm() {
         for k in -400_000..=400_000 {
             let x = f64::from(k) * 1e-4;
@@ -669,6 +743,21 @@ mod tests {
         }
         assert_eq!(tanh(-0.0).to_bits(), (-0.0f64).to_bits());
         assert_eq!(tanh(1e300), 1.0);
+        // The shortcut from TANH_SATURATION on gives what the formula gives.
+        let formula = |x: f64| {
+            let e = (-2.0 * x.abs()).exp();
+            ((1.0 - e) / (1.0 + e)).copysign(x)
+        };
+        for x in [19.0, 19.5, 40.0, 1e10, -19.0, -25.0] {
+            assert_eq!(tanh(x).to_bits(), formula(x).to_bits(), "tanh({x})");
+        }
+        let below = TANH_SATURATION.next_down();
+        assert_eq!(tanh(below).to_bits(), formula(below).to_bits());
+        assert_eq!(
+            formula(below),
+            1.0,
+            "the formula is saturated before the shortcut"
+        );
         assert!(tanh(f64::NAN).is_nan());
     }
 }
