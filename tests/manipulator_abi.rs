@@ -90,7 +90,7 @@ const MANIPULATOR: Target = Target {
 fn fmi3_random_calls_never_panic_and_every_refusal_is_logged() {
     let mut rng = ChaCha8Rng::seed_from_u64(0x3a);
     let (mut calls, mut refused, mut warnings) = (0, 0, 0);
-    for _ in 0..20 {
+    for _ in 0..60 {
         let fmu = Fmu3::of(manipulator(), None);
         // SAFETY (test): valid instance.
         unsafe { fmi3SetDebugLogging(fmu.inst, false, 0, null()) };

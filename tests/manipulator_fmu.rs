@@ -697,6 +697,54 @@ fn measured_joints_from_inverse_kinematics_give_back_the_pose() {
     }
 }
 
+/// Measured joints that close no loop: the actual pose is computed when read, so the read
+/// warns (once per failure streak), the last actual pose is held, and the pose comes back
+/// when the joints do.
+#[test]
+fn measured_joints_that_close_no_loop_warn_on_read_and_hold_the_actual_pose() {
+    for fmu in both() {
+        let mut m = follow(&fmu, "no loop", &[("use_measured", Value::Boolean(true))]);
+        let reference = Reference::read(&mut m);
+        let (pose, delta) = reference.random_configuration(&mut ChaCha8Rng::seed_from_u64(9));
+        let joints = reference.evaluate(&pose, delta).ik.theta();
+        command(&mut m, &pose, delta);
+        m.set_real(&vr::THETA_MEAS, &joints).unwrap();
+        m.set_real(&[vr::DELTA_MEAS], &[delta]).unwrap();
+        m.do_step(0.0, H).unwrap();
+        let good = [m.real(vr::X_ACT), m.real(vr::Y_ACT), m.real(vr::PHI_ACT)];
+        assert_close("actual pose", good[0], pose.x);
+        // Joints whose elbows are too far apart for the platform.
+        m.set_real(&vr::THETA_MEAS, &[3.0, -0.5, 2.5]).unwrap();
+        m.set_real(&[vr::DELTA_MEAS], &[0.4]).unwrap();
+        let mark = m.log().len();
+        m.do_step(H, H).unwrap();
+        assert!(
+            warnings_since(&m, mark).is_empty(),
+            "nothing is computed from the measured joints before they are read"
+        );
+        let mut held = [0.0; 3];
+        // A Warning status: the harness passes the values on.
+        m.get_real(&[vr::X_ACT, vr::Y_ACT, vr::PHI_ACT], &mut held)
+            .unwrap();
+        let warned = warnings_since(&m, mark);
+        assert_eq!(warned.len(), 1, "{warned:?}");
+        assert!(
+            warned[0].contains("holding the last actual pose"),
+            "{warned:?}"
+        );
+        assert_eq!(held, good, "the last actual pose is held");
+        // Still no loop: no new warning; joints back: the pose follows again.
+        let mark = m.log().len();
+        m.do_step(2.0 * H, H).unwrap();
+        let _ = m.real(vr::X_ACT);
+        assert!(warnings_since(&m, mark).is_empty());
+        m.set_real(&vr::THETA_MEAS, &joints).unwrap();
+        m.set_real(&[vr::DELTA_MEAS], &[delta]).unwrap();
+        m.do_step(3.0 * H, H).unwrap();
+        assert_close("recovered", m.real(vr::X_ACT), pose.x);
+    }
+}
+
 /// A read of an instance whose initialization failed either works or is refused with Error.
 fn assert_read_or_refused(read: &Result<(), HarnessError>) {
     assert!(

@@ -355,7 +355,8 @@ impl Instance {
                 ),
             };
         }
-        self.model.complete_outputs(&mut self.values, Some(vrs));
+        self.model
+            .complete_outputs(&mut self.values, Some(vrs), &self.log);
         for (o, vr) in out.iter_mut().zip(vrs) {
             *o = read(&self.values, *vr);
         }
@@ -555,6 +556,9 @@ impl Instance {
                 &format!("{function}: seed {x} is not finite"),
             );
         }
+        // The partials of on-demand outputs read those outputs.
+        self.model
+            .complete_outputs(&mut self.values, Some(unknowns), &self.log);
         out.iter_mut().for_each(|o| *o = 0.0);
         for (i, &u) in unknowns.iter().enumerate() {
             for (j, &k) in knowns.iter().enumerate() {
@@ -582,7 +586,8 @@ impl Instance {
     /// format of [`super::state`].
     pub fn save(&mut self) -> Result<Vec<u8>, Status> {
         self.refresh()?;
-        self.model.complete_outputs(&mut self.values, None);
+        self.model
+            .complete_outputs(&mut self.values, None, &self.log);
         let mut w = Writer::default();
         w.bytes.extend_from_slice(MAGIC);
         w.u16(FORMAT_VERSION);

@@ -25,9 +25,16 @@ pub trait Model: Send {
     fn evaluate(&mut self, values: &mut Values);
 
     /// Completes outputs the model computes only on demand (costly ones an importer may never
-    /// read): the layer calls it before it reads `requested` and, with `None` (all of them),
-    /// before it saves the state. Models whose outputs are always complete keep the default.
-    fn complete_outputs(&mut self, _values: &mut Values, _requested: Option<&[ValueRef]>) {}
+    /// read): the layer calls it before it reads `requested` (or uses them for derivatives)
+    /// and, with `None` (all of them), before it saves the state. Models whose outputs are
+    /// always complete keep the default.
+    fn complete_outputs(
+        &mut self,
+        _values: &mut Values,
+        _requested: Option<&[ValueRef]>,
+        _log: &Logger,
+    ) {
+    }
 
     /// Advances the state from `t` to `t + h` and writes the outputs at `t + h`. The layer has
     /// checked `h > 0` and the communication point; it sets `values.time()` after success.

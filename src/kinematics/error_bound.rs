@@ -1,14 +1,14 @@
 //! The pose error caused by actuator errors: the paper's linear bound (eq 14, 21) and the
 //! nonlinear worst case through the real forward kinematics.
 
-use nalgebra::{Matrix3x4, Vector4};
+use nalgebra::Matrix3x4;
 
 use super::error::ForwardError;
-use super::forward::{forward_kinematics, residual, solve};
+use super::forward::{forward_kinematics, residual, solve, Guess};
 use super::geometry::{Geometry, Point};
 use super::inverse::InverseSolution;
 use super::jacobian::jacobian;
-use super::pose::{JointErrors, Pose};
+use super::pose::JointErrors;
 
 /// Magnitudes of a pose error: |Δx|, |Δy| [m], |Δφ| [rad] and Δxy = √(Δx² + Δy²) (eq 21).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -105,8 +105,8 @@ fn forward_with_continuation(
 /// approximation: this is what the robot really does at those corners. Each component is
 /// maximised separately, Δxy per corner.
 ///
-/// Each corner starts Newton from the first-order prediction `x + J·Δ`, two iterations from
-/// the root, with its elbows rotated from the nominal link directions (no trigonometry per
+/// Each corner starts Newton from the first-order prediction `x + J·Δ` ([`Guess::predicted`]),
+/// with its elbows rotated from the nominal link directions (no trigonometry per
 /// corner); a corner that does not converge so is solved from the nominal pose by continuation.
 pub fn nonlinear_worst_case(
     geometry: &Geometry,
@@ -134,12 +134,7 @@ pub fn nonlinear_worst_case(
             let rotated = Point::new(d.x * c - d.y * s, d.y * c + d.x * s);
             geometry.base_joint(i, nominal[3] + offset[3]) + rotated * geometry.proximal(i)
         });
-        let predicted = j * Vector4::from(offset);
-        let guess = Pose::new(
-            ik.pose.x + predicted[0],
-            ik.pose.y + predicted[1],
-            ik.pose.phi + predicted[2],
-        );
+        let guess = Guess::predicted(&ik.pose, &j, offset);
         let direct = if predict {
             solve(geometry, &elbows, &guess, Some(mode)).ok()
         } else {

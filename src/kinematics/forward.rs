@@ -5,7 +5,7 @@
 //! to the assembly mode of the guess; a converged pose in another mode (det A of another sign) is
 //! reported, not returned.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Matrix3x4, Vector3, Vector4};
 
 use super::error::ForwardError;
 use super::geometry::{Geometry, Point};
@@ -74,28 +74,105 @@ pub fn forward_kinematics(
     delta: f64,
     guess: &Pose,
 ) -> Result<ForwardSolution, ForwardError> {
+    check_finite(theta, delta, guess)?;
+    solve(
+        geometry,
+        &elbows(geometry, theta, delta),
+        &Guess::plain(*guess),
+        None,
+    )
+}
+
+/// Forward kinematics of joints near a solved configuration: pose `from` at joints
+/// `from_joints` (θ1..3, δ) with Jacobian `j` (eq 10). Newton starts from the first-order
+/// prediction `from + J·Δq` ([`Guess::predicted`]), which leaves it one or two iterations.
+/// Angle differences are taken the short way round (θ wraps at ±π); a joint change too large
+/// for the prediction to be good (over [`NEAR`] rad or m) starts from `from` itself.
+///
+/// The result depends on its arguments only, not on any earlier solution: an FMU can compute
+/// it whenever the output is read and always get the same bits.
+pub fn forward_kinematics_near(
+    geometry: &Geometry,
+    theta: [f64; 3],
+    delta: f64,
+    from: &Pose,
+    from_joints: [f64; 4],
+    j: &Matrix3x4<f64>,
+) -> Result<ForwardSolution, ForwardError> {
+    let short_way = |d: f64| d - (d / std::f64::consts::TAU).round() * std::f64::consts::TAU;
+    let dq = [
+        short_way(theta[0] - from_joints[0]),
+        short_way(theta[1] - from_joints[1]),
+        short_way(theta[2] - from_joints[2]),
+        delta - from_joints[3],
+    ];
+    let near = dq.iter().all(|d| d.abs() <= NEAR) && j.iter().all(|x| x.is_finite());
+    if !near {
+        return forward_kinematics(geometry, theta, delta, from);
+    }
+    let guess = Guess::predicted(from, j, dq);
+    check_finite(theta, delta, &guess.pose)?;
+    solve(geometry, &elbows(geometry, theta, delta), &guess, None)
+}
+
+/// The largest joint change [rad, m] from which [`forward_kinematics_near`] predicts.
+pub const NEAR: f64 = 1e-2;
+
+/// Every input of a forward kinematics must be finite.
+fn check_finite(theta: [f64; 3], delta: f64, guess: &Pose) -> Result<(), ForwardError> {
     const NAMES: [&str; 3] = ["theta1", "theta2", "theta3"];
     for (name, value) in NAMES.into_iter().zip(theta) {
         if !value.is_finite() {
             return Err(ForwardError::NonFinite { name, value });
         }
     }
-    for (name, value) in [("delta", delta), ("guess.x", guess.x), ("guess.y", guess.y)] {
+    for (name, value) in [
+        ("delta", delta),
+        ("guess.x", guess.x),
+        ("guess.y", guess.y),
+        ("guess.phi", guess.phi),
+    ] {
         if !value.is_finite() {
             return Err(ForwardError::NonFinite { name, value });
         }
     }
-    if !guess.phi.is_finite() {
-        return Err(ForwardError::NonFinite {
-            name: "guess.phi",
-            value: guess.phi,
-        });
-    }
-    let elbows: [Point; 3] = std::array::from_fn(|i| {
+    Ok(())
+}
+
+/// The elbows M_i = A_i(δ) + l_i1 (cos θ_i, sin θ_i).
+fn elbows(geometry: &Geometry, theta: [f64; 3], delta: f64) -> [Point; 3] {
+    std::array::from_fn(|i| {
         let (s, c) = theta[i].sin_cos();
         geometry.base_joint(i, delta) + Point::new(c, s) * geometry.proximal(i)
-    });
-    solve(geometry, &elbows, guess, None)
+    })
+}
+
+/// Where Newton starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Guess {
+    pub pose: Pose,
+    /// When `pose` is a first-order prediction `x₀ + J·Δq` from a solved configuration `x₀`,
+    /// the size of `J·Δq`. The prediction is Newton's first step from `x₀` up to second-order
+    /// terms, so it counts as the last full step in [`quadratic_convergence_done`].
+    pub predicted_step: Option<f64>,
+}
+
+impl Guess {
+    pub fn plain(pose: Pose) -> Self {
+        Self {
+            pose,
+            predicted_step: None,
+        }
+    }
+
+    /// `from + J·Δq`: the pose of `from`'s configuration moved by the joint change `dq`.
+    pub fn predicted(from: &Pose, j: &Matrix3x4<f64>, dq: [f64; 4]) -> Self {
+        let step = j * Vector4::from(dq);
+        Self {
+            pose: Pose::new(from.x + step[0], from.y + step[1], from.phi + step[2]),
+            predicted_step: Some(step.amax()),
+        }
+    }
 }
 
 /// Newton on the loop closure for given elbows `M_i`, from `guess`. The solution must lie in the
@@ -103,15 +180,15 @@ pub fn forward_kinematics(
 pub(crate) fn solve(
     geometry: &Geometry,
     elbows: &[Point; 3],
-    guess: &Pose,
+    guess: &Guess,
     mode: Option<f64>,
 ) -> Result<ForwardSolution, ForwardError> {
     let scale = geometry.distal(0).powi(2);
-    let mut pose = *guess;
+    let mut pose = guess.pose;
     let (mut f, mut jac) = residual(geometry, elbows, &pose);
     let guess_det = mode.unwrap_or_else(|| jac.determinant());
     // The size of the last full Newton step, if the last step was one.
-    let mut last_full_step: Option<f64> = None;
+    let mut last_full_step: Option<f64> = guess.predicted_step;
     for iteration in 1..=MAX_ITERATIONS {
         // Cramer's rule: one division instead of the nine of an explicit inverse.
         let det = jac.determinant();

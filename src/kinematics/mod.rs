@@ -26,7 +26,7 @@ pub mod pose;
 pub use error::{ForwardError, KinematicsError};
 pub use error_bound::{linear_bound, nonlinear_worst_case, PoseError};
 pub use evaluation::{evaluate, Evaluation, PoseEvaluator};
-pub use forward::{forward_kinematics, ForwardSolution};
+pub use forward::{forward_kinematics, forward_kinematics_near, ForwardSolution};
 pub use geometry::{Geometry, GeometryError, GeometryParams, Point};
 pub use homogenised::{homogenised_jacobian, homogenising_matrix};
 pub use indices::{condition_number, gain, Indices};

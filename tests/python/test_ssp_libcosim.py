@@ -12,8 +12,9 @@ fixed-step algorithm, and writes one CSV row per communication point. Three comp
 - libcosim reports an FMU's outputs as they were right after its doStep, before the inputs of
   the new communication point are applied; prrr records after that transfer. So libcosim's
   x_act(t_k+1) is forward kinematics of the measured joints of t_k, which is prrr's
-  x_act(t_k) = dev_x + x at t_k. The forward kinematics is Newton from the last solution (a
-  different start in each master), converged to a step below 1e-13: atol 1e-11 m (rad).
+  x_act(t_k) = dev_x + x at t_k. The forward kinematics is Newton from the commanded
+  configuration current when it is read (t_k+1 in libcosim, t_k in prrr: a different start),
+  converged to a step below 1e-13: atol 1e-11 m (rad).
 - The archive is valid against the SSP 1.0 schemas (fmpy ships them) and every connection
   names connectors that exist, with an output at the start and an input at the end.
 

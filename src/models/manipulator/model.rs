@@ -5,8 +5,8 @@ use nalgebra::{Matrix3x4, Vector3};
 use crate::fmi::state::{Reader, Writer};
 use crate::fmi::{Logger, Model, ModelError, ValueRef, Values};
 use crate::kinematics::{
-    forward_kinematics, linear_bound, nonlinear_worst_case, Evaluation, Indices, InverseSolution,
-    Jacobian, Point, Pose, PoseEvaluator,
+    forward_kinematics, forward_kinematics_near, linear_bound, nonlinear_worst_case, Evaluation,
+    ForwardError, ForwardSolution, Indices, InverseSolution, Jacobian, Point, Pose, PoseEvaluator,
 };
 use crate::planning::optimiser::{
     optimise_pattern, optimise_segment, OptimiserSettings, PreparedSegment,
@@ -19,7 +19,7 @@ use super::timeline::{MotionLimits, Timeline};
 use super::variables::{vr, MAX_CORNERS, VARIABLES};
 
 /// Version of the manipulator's state bytes.
-const STATE_VERSION: u8 = 2;
+const STATE_VERSION: u8 = 3;
 
 /// A δ switch in progress (follow mode): a trapezoidal move from `from` to `to` starting at `start`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,6 +50,10 @@ impl Switch {
 /// The outputs that are held when the desired pose is unreachable.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct Held {
+    /// The commanded pose of this configuration and its Jacobian J (eq 10): where the forward
+    /// kinematics of the measured joints starts.
+    pose: Pose,
+    j: Matrix3x4<f64>,
     theta: [f64; 3],
     psi: [f64; 3],
     delta: f64,
@@ -257,82 +261,81 @@ impl Follow {
     }
 }
 
-/// The actual pose from the measured joints (use_measured).
+/// The outputs computed from the measured joints.
+const ACTUAL: [ValueRef; 7] = [
+    vr::X_ACT,
+    vr::Y_ACT,
+    vr::PHI_ACT,
+    vr::DEV_X,
+    vr::DEV_Y,
+    vr::DEV_PHI,
+    vr::DEV_XY,
+];
+
+/// The actual pose from the measured joints (use_measured). It costs a forward kinematics, so
+/// it is computed only when one of [`ACTUAL`] is read or the state is saved
+/// ([`Model::complete_outputs`]), from the inputs current then. Its Newton starts from the
+/// commanded configuration ([`forward_kinematics_near`]), never from an earlier result, so the
+/// bits read do not depend on when or how often the outputs were read.
 #[derive(Debug, Clone, Copy, Default)]
 struct Measured {
-    /// The last pose forward kinematics found.
+    /// The outputs of [`ACTUAL`] are still to be computed.
+    pending: bool,
+    /// The last actual pose found: held while forward kinematics fails.
     pose: Option<Pose>,
-    /// The measured joints (θ1..3, δ) `pose` was found from, as bits, and det A there.
-    found_from: Option<([u64; 4], f64)>,
     warned: bool,
 }
 
 impl Measured {
-    /// Forward kinematics of `theta*_meas, delta_meas`; writes the actual pose and the deviation
-    /// from `desired`. `assembly` is the sign of det A of the commanded configuration: the same
-    /// joints also close the loops in other assembly modes, which are not the robot's.
-    ///
-    /// Only an `advancing` call (initialization, doStep) keeps the pose found as the next
-    /// Newton guess: a read between steps must not change, even in the last bit, what the next
-    /// step computes.
-    fn update(
-        &mut self,
-        v: &mut Values,
-        c: &Config,
-        desired: Pose,
-        assembly: Option<f64>,
-        advancing: bool,
-        log: Option<&Logger>,
-    ) {
+    /// Forward kinematics of `theta*_meas, delta_meas` near the commanded configuration `held`,
+    /// else from the desired pose, in the assembly mode of `held` (the same joints also close
+    /// the loops in other assembly modes, which are not the robot's); writes the actual pose
+    /// and the deviation from the desired pose.
+    fn complete(&mut self, v: &mut Values, c: &Config, held: Option<&Held>, log: &Logger) {
+        self.pending = false;
+        let desired = Pose::new(v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI));
         let theta = vr::THETA_MEAS.map(|r| v.f64(r));
         let delta = v.f64(vr::DELTA_MEAS);
-        let joints = [theta[0], theta[1], theta[2], delta].map(f64::to_bits);
-        let in_mode = |det_a: f64| !assembly.is_some_and(|sign| det_a * sign <= 0.0);
+        let assembly = held.map(|h| h.det_a).filter(|d| *d != 0.0).map(f64::signum);
         // The same orientation as the desired one up to whole turns, so that dev_phi is the
         // angular deviation.
         let near_desired = |pose: Pose| {
             let turns = ((pose.phi - desired.phi) / std::f64::consts::TAU).round();
             Pose::new(pose.x, pose.y, pose.phi - turns * std::f64::consts::TAU)
         };
-        let solve = |guess: &Pose| -> Result<(Pose, f64), String> {
-            let fk =
-                forward_kinematics(&c.geometry, theta, delta, guess).map_err(|e| e.to_string())?;
-            if !in_mode(fk.det_a) {
+        let accept = |fk: Result<ForwardSolution, ForwardError>| -> Result<Pose, String> {
+            let fk = fk.map_err(|e| e.to_string())?;
+            if assembly.is_some_and(|sign| fk.det_a * sign <= 0.0) {
                 return Err(
                     "the solution is in another assembly mode than the desired pose".into(),
                 );
             }
-            Ok((near_desired(fk.pose), fk.det_a))
+            Ok(near_desired(fk.pose))
         };
-        let solution = match (self.pose, self.found_from) {
-            // Encoders move in counts: most steps the measured joints are those of the last
-            // solution, and so is the pose.
-            (Some(last), Some((from, det_a))) if from == joints && in_mode(det_a) => {
-                Ok((near_desired(last), det_a))
+        let from_desired = || accept(forward_kinematics(&c.geometry, theta, delta, &desired));
+        let solution = match held {
+            Some(h) => {
+                let joints = [h.theta[0], h.theta[1], h.theta[2], h.delta];
+                let near =
+                    forward_kinematics_near(&c.geometry, theta, delta, &h.pose, joints, &h.j);
+                // Far from the commanded joints (drives starting elsewhere) the desired pose
+                // may be the better start.
+                accept(near).or_else(|e| from_desired().map_err(|_| e))
             }
-            // Newton from the last actual pose follows the robot continuously; when the joints
-            // jumped (a new commanded pose, drives starting away from it) and that fails, the
-            // desired pose is the better guess.
-            (Some(last), _) => solve(&last).or_else(|e| solve(&desired).map_err(|_| e)),
-            (None, _) => solve(&desired),
+            None => from_desired(),
         };
         let actual = match solution {
-            Ok((pose, det_a)) => {
-                if advancing {
-                    self.warned = false;
-                    self.pose = Some(pose);
-                    self.found_from = Some((joints, det_a));
-                }
+            Ok(pose) => {
+                self.warned = false;
+                self.pose = Some(pose);
                 pose
             }
             Err(e) => {
                 if !self.warned {
-                    if let Some(log) = log {
-                        log.warning(&format!(
-                            "forward kinematics of the measured joints ({theta:?}, delta {delta}): {e}; holding the last actual pose"
-                        ));
-                        self.warned = true;
-                    }
+                    log.warning(&format!(
+                        "forward kinematics of the measured joints ({theta:?}, delta {delta}): {e}; holding the last actual pose"
+                    ));
+                    self.warned = true;
                 }
                 self.pose.unwrap_or(desired)
             }
@@ -450,9 +453,9 @@ impl Manipulator {
         v.set_bool(vr::PATTERN_FEASIBLE, self.pattern_feasible);
     }
 
-    /// Computes and writes every output at time `t` (nothing before the model is ready).
-    /// `advancing`: called by initialization or doStep, not for a read (see [`Measured::update`]).
-    fn update(&mut self, v: &mut Values, t: f64, advancing: bool, log: Option<&Logger>) {
+    /// Computes and writes every output at time `t` (nothing before the model is ready; the
+    /// on-demand ones are marked pending).
+    fn update(&mut self, v: &mut Values, t: f64, log: Option<&Logger>) {
         let Some(Ready {
             config: c,
             schedule,
@@ -487,6 +490,8 @@ impl Manipulator {
                 self.unreachable_warned = false;
                 let bound = linear_bound(&jacobian.j, &c.errors);
                 let held = Held {
+                    pose,
+                    j: jacobian.j,
                     theta: ik.theta(),
                     psi: ik.psi(),
                     delta,
@@ -528,15 +533,7 @@ impl Manipulator {
                 v.set_bool(vr::REACHABLE, false);
             }
         }
-        write_actual(
-            &mut self.measured,
-            self.held.as_ref(),
-            v,
-            c,
-            pose,
-            advancing,
-            log,
-        );
+        write_actual(&mut self.measured, v, c, pose);
         self.commanded = Some(command_key(v, t));
     }
 
@@ -633,21 +630,11 @@ fn command_key(v: &Values, t: f64) -> CommandKey {
     ]
 }
 
-/// Writes the actual pose and its deviation from `desired`: forward kinematics of the measured
-/// joints (use_measured, kept in the assembly mode of the commanded configuration `held`), else
-/// the desired pose itself.
-fn write_actual(
-    measured: &mut Measured,
-    held: Option<&Held>,
-    v: &mut Values,
-    c: &Config,
-    desired: Pose,
-    advancing: bool,
-    log: Option<&Logger>,
-) {
+/// The actual pose and its deviation from `desired`: forward kinematics of the measured joints
+/// (use_measured), left pending until read ([`Measured`]), else the desired pose itself.
+fn write_actual(measured: &mut Measured, v: &mut Values, c: &Config, desired: Pose) {
     if c.use_measured {
-        let assembly = held.map(|h| h.det_a).filter(|d| *d != 0.0).map(f64::signum);
-        measured.update(v, c, desired, assembly, advancing, log);
+        measured.pending = true;
     } else {
         v.set_f64(vr::X_ACT, desired.x);
         v.set_f64(vr::Y_ACT, desired.y);
@@ -745,7 +732,7 @@ impl Model for Manipulator {
         self.ready = Some(Ready { config, schedule });
         self.write_pattern(v);
         let t = v.time();
-        self.update(v, t, true, Some(log));
+        self.update(v, t, Some(log));
         if follow {
             self.follow.previous_reference = Some((
                 t,
@@ -759,33 +746,31 @@ impl Model for Manipulator {
         self.rebuild_after_restore(v);
         let t = v.time();
         if self.commanded != Some(command_key(v, t)) {
-            self.update(v, t, false, None);
+            self.update(v, t, None);
             return;
         }
         // Only the measured joints changed (a closed loop sets them after every step): the
         // commanded configuration stands, only the actual pose is redone.
         if let Some(ready) = &self.ready {
             let desired = Pose::new(v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI));
-            let held = self.held.as_ref();
-            write_actual(
-                &mut self.measured,
-                held,
-                v,
-                &ready.config,
-                desired,
-                false,
-                None,
-            );
+            write_actual(&mut self.measured, v, &ready.config, desired);
         }
     }
 
-    fn complete_outputs(&mut self, v: &mut Values, requested: Option<&[ValueRef]>) {
-        let (Some(ready), Some(held)) = (&self.ready, &mut self.held) else {
+    fn complete_outputs(&mut self, v: &mut Values, requested: Option<&[ValueRef]>, log: &Logger) {
+        let Some(ready) = &self.ready else {
             return;
         };
-        held.complete(&ready.config, v, |outputs| {
+        let wanted = |outputs: &[ValueRef]| {
             requested.is_none_or(|vrs| vrs.iter().any(|r| outputs.contains(r)))
-        });
+        };
+        if self.measured.pending && wanted(&ACTUAL) {
+            self.measured
+                .complete(v, &ready.config, self.held.as_ref(), log);
+        }
+        if let Some(held) = &mut self.held {
+            held.complete(&ready.config, v, wanted);
+        }
     }
 
     fn step(&mut self, v: &mut Values, t: f64, h: f64, log: &Logger) -> Result<(), ModelError> {
@@ -800,7 +785,7 @@ impl Model for Manipulator {
             let optimised = self.follow.handle_switch_request(&ready.config, v, t, log);
             self.optimisations += usize::from(optimised);
         }
-        self.update(v, t + h, true, Some(log));
+        self.update(v, t + h, Some(log));
         if follow {
             let reference = [v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI), v.f64(vr::DELTA)];
             if let Some((t0, r0)) = self.follow.previous_reference {
@@ -858,6 +843,9 @@ impl Model for Manipulator {
         match self.held {
             Some(h) => {
                 w.bool(true);
+                for x in [h.pose.x, h.pose.y, h.pose.phi].iter().chain(&h.j) {
+                    w.f64(*x);
+                }
                 for x in h.theta.iter().chain(&h.psi) {
                     w.f64(*x);
                 }
@@ -882,16 +870,6 @@ impl Model for Manipulator {
                 w.f64(p.x);
                 w.f64(p.y);
                 w.f64(p.phi);
-            }
-            None => w.bool(false),
-        }
-        match self.measured.found_from {
-            Some((joints, det_a)) => {
-                w.bool(true);
-                for bits in joints {
-                    w.u64(bits);
-                }
-                w.f64(det_a);
             }
             None => w.bool(false),
         }
@@ -938,7 +916,13 @@ impl Model for Manipulator {
         };
         follow.reference_rate = [r.f64()?, r.f64()?, r.f64()?, r.f64()?];
         let held = if r.bool()? {
-            let mut h = Held::default();
+            let mut h = Held {
+                pose: Pose::new(r.f64()?, r.f64()?, r.f64()?),
+                ..Held::default()
+            };
+            for x in h.j.iter_mut() {
+                *x = r.f64()?;
+            }
             for x in h.theta.iter_mut().chain(h.psi.iter_mut()) {
                 *x = r.f64()?;
             }
@@ -960,14 +944,9 @@ impl Model for Manipulator {
         } else {
             None
         };
-        let found_from = if r.bool()? {
-            Some(([r.u64()?, r.u64()?, r.u64()?, r.u64()?], r.f64()?))
-        } else {
-            None
-        };
         let mut measured = Measured {
+            pending: false,
             pose,
-            found_from,
             warned: false,
         };
         let unreachable_warned = r.bool()?;
@@ -1189,8 +1168,8 @@ mod tests {
         run(&mut restored, &mut u, 5.0, &log);
         assert_eq!(restored.optimisations(), 0);
         // Every output as an importer reads it (the on-demand ones computed).
-        m.complete_outputs(&mut v, None);
-        restored.complete_outputs(&mut u, None);
+        m.complete_outputs(&mut v, None, &log);
+        restored.complete_outputs(&mut u, None, &log);
         assert_eq!(u, v, "the restored instance continues identically");
     }
 
