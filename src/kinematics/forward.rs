@@ -175,6 +175,41 @@ impl Guess {
     }
 }
 
+/// Newton's first step from a predicted `guess` ([`Guess::predicted`]): where it leads, as the
+/// guess to go on from, and a bound on the error left there (max-norm), or `None` where the step is not at least ten times
+/// smaller than the prediction (then only [`solve`] can tell). The bound is the quadratic
+/// estimate of [`quadratic_convergence_done`], `C·size²` with `C = size / predicted²`, times a
+/// safety factor of 10³, plus [`TOLERANCE`] for the solver's own stopping error. `None` too
+/// where det A does not have the sign `mode` (the step may head for another assembly mode).
+pub(crate) fn first_step(
+    geometry: &Geometry,
+    elbows: &[Point; 3],
+    guess: &Guess,
+    mode: f64,
+) -> Option<(Guess, f64)> {
+    let predicted = guess.predicted_step.filter(|p| *p > 0.0)?;
+    let (f, jac) = residual(geometry, elbows, &guess.pose);
+    let det = jac.determinant();
+    if det.signum() != mode.signum() {
+        return None;
+    }
+    let step = adjugate(&jac) * f * det.recip();
+    let size = step.amax();
+    // A clear contraction: Newton is in its quadratic regime.
+    if !(size.is_finite() && size <= 0.1 * predicted) {
+        return None;
+    }
+    let c = size / (predicted * predicted);
+    let error = 1e3 * c * size * size + TOLERANCE;
+    let pose = &guess.pose;
+    let next = Guess {
+        pose: Pose::new(pose.x - step[0], pose.y - step[1], pose.phi - step[2]),
+        // The step just taken is Newton's last full step for the solve that goes on.
+        predicted_step: Some(size),
+    };
+    Some((next, error))
+}
+
 /// Newton on the loop closure for given elbows `M_i`, from `guess`. The solution must lie in the
 /// assembly mode whose det A has the sign `mode` (by default that of the guess).
 pub(crate) fn solve(
