@@ -455,6 +455,26 @@ fn count_of(position: f64, q: f64, inv_q: f64) -> f64 {
     }
 }
 
+/// [`count_of`] for a position that moved from where `count` was right: the axis moves less
+/// than a count per internal step at any sensible speed, so the count is stepped by one at most
+/// with two multiplications and no rounding; a larger move falls back on [`count_of`].
+#[inline]
+fn recount(count: f64, position: f64, q: f64, inv_q: f64) -> f64 {
+    if (count + 1.0) * q <= position {
+        if (count + 2.0) * q <= position {
+            return count_of(position, q, inv_q);
+        }
+        count + 1.0
+    } else if count * q > position {
+        if (count - 1.0) * q > position {
+            return count_of(position, q, inv_q);
+        }
+        count - 1.0
+    } else {
+        count
+    }
+}
+
 fn quantum(v: &Values) -> f64 {
     if v.i32(vr::AXIS_KIND) == 0 {
         2.0 * PI / f64::from(v.i32(vr::COUNTS_PER_REV))
@@ -510,7 +530,7 @@ impl Drive {
         // Semi-implicit (symplectic) Euler: velocity first, then position with the new velocity.
         self.velocity += p.dt * (self.effort - friction) * p.inv_inertia;
         self.motor_position += p.dt * self.velocity;
-        self.count = self.encoder_count(p.quantum, p.inv_quantum);
+        self.count = recount(self.count, self.motor_position, p.quantum, p.inv_quantum);
         let half_gap = 0.5 * p.backlash;
         let slack = self.motor_position - self.joint_position;
         if slack > half_gap {
@@ -733,6 +753,16 @@ mod tests {
             }
         }
         assert!(count_of(f64::NAN, 1e-3, 1e3).is_nan());
+        // Stepping the count along a motion gives the same counts, whatever the move per step.
+        let q = std::f64::consts::TAU / 3600.0;
+        for step in [1e-7, 3e-4, q, 2.5 * q, 40.0 * q] {
+            let (mut position, mut count) = (-0.3, count_of(-0.3, q, 1.0 / q));
+            for k in 0..20_000 {
+                position += if k % 7000 < 3500 { step } else { -step };
+                count = recount(count, position, q, 1.0 / q);
+                assert_eq!(count, count_of(position, q, 1.0 / q), "at {position:e}");
+            }
+        }
     }
 
     #[test]
