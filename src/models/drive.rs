@@ -441,8 +441,7 @@ fn floor(x: f64) -> f64 {
 
 /// The encoder count at `position`: the largest integer c with c·q ≤ position (the product as
 /// computed, so that position_meas = count·quantum never exceeds the position). Found from
-/// position·(1/q), one multiplication instead of a division on the internal step's critical
-/// path, and moved by one where that product rounded across a count.
+/// position·(1/q), no division, and moved by one where that product rounded across a count.
 #[inline]
 fn count_of(position: f64, q: f64, inv_q: f64) -> f64 {
     let c = floor(position * inv_q);
@@ -494,8 +493,9 @@ pub struct Drive {
     saturated: bool,
     /// Internal steps done since the start time (the grid index).
     steps: u64,
-    /// ⌊motor_position / quantum⌋, kept with `motor_position` while `params` is known (the
-    /// next internal step and the outputs read it; the division is done once per change).
+    /// The encoder count at `motor_position` ([`count_of`]), kept with it while `params` is
+    /// known: stepped along the motion by [`recount`], read by the next internal step and the
+    /// outputs.
     count: f64,
     start_time: f64,
     readme_found: bool,
