@@ -136,6 +136,46 @@ fn forward_inverts_inverse_kinematics() {
     }
 }
 
+/// FK near a solved configuration (Newton from x + J·Δq) finds the root plain FK finds, for
+/// joint changes inside and beyond its prediction range and across the ±π wrap of θ.
+#[test]
+fn forward_kinematics_near_a_solution_finds_the_same_pose() {
+    let g = Geometry::table_i();
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let mut compared = 0;
+    for _ in 0..3000 {
+        let (pose, delta, _, ev) = random_regular(&mut rng, &g);
+        let from = ev.ik.actuators();
+        let size = [1e-5, 1e-3, 5e-3, 3e-2][rng.random_range(0..4)];
+        let dq: [f64; 4] = std::array::from_fn(|_| rng.random_range(-size..size));
+        let delta_to = (delta + dq[3]).clamp(-0.5, 0.5);
+        let theta: [f64; 3] = std::array::from_fn(|i| from[i] + dq[i]);
+        // The same joints written a whole turn away.
+        let turned = [
+            theta[0] + std::f64::consts::TAU,
+            theta[1],
+            theta[2] - std::f64::consts::TAU,
+        ];
+        for joints in [theta, turned] {
+            // Near the edge of the workspace Newton from `pose` may find no root: not the case
+            // this test is about.
+            let Ok(plain) = forward_kinematics(&g, joints, delta_to, &pose) else {
+                continue;
+            };
+            compared += 1;
+            let near =
+                forward_kinematics_near(&g, joints, delta_to, &pose, from, &ev.jacobian.j).unwrap();
+            let error = (near.pose.x - plain.pose.x)
+                .abs()
+                .max((near.pose.y - plain.pose.y).abs())
+                .max((near.pose.phi - plain.pose.phi).abs());
+            assert!(error < 1e-12, "{error:e} for a change of {size:e}");
+            assert_eq!(near.det_a.signum(), plain.det_a.signum());
+        }
+    }
+    assert!(compared > 5000, "{compared} compared");
+}
+
 #[test]
 fn forward_kinematics_reports_failure_instead_of_nan() {
     let g = Geometry::table_i();

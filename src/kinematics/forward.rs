@@ -87,7 +87,8 @@ pub fn forward_kinematics(
 /// `from_joints` (θ1..3, δ) with Jacobian `j` (eq 10). Newton starts from the first-order
 /// prediction `from + J·Δq` ([`Guess::predicted`]), which leaves it one or two iterations.
 /// Angle differences are taken the short way round (θ wraps at ±π); a joint change too large
-/// for the prediction to be good (over [`NEAR`] rad or m) starts from `from` itself.
+/// for the prediction to be good (over [`NEAR`] rad or m), or a prediction Newton does not
+/// converge from, starts from `from` itself.
 ///
 /// The result depends on its arguments only, not on any earlier solution: an FMU can compute
 /// it whenever the output is read and always get the same bits.
@@ -112,7 +113,9 @@ pub fn forward_kinematics_near(
     }
     let guess = Guess::predicted(from, j, dq);
     check_finite(theta, delta, &guess.pose)?;
+    // Where J is large the prediction can overshoot; Newton from `from` is the fallback.
     solve(geometry, &elbows(geometry, theta, delta), &guess, None)
+        .or_else(|_| forward_kinematics(geometry, theta, delta, from))
 }
 
 /// The largest joint change [rad, m] from which [`forward_kinematics_near`] predicts.
