@@ -36,6 +36,15 @@ pub fn set_refusal(v: &Variable, mode: Mode) -> Option<&'static str> {
     }
 }
 
+/// Every mode an instance can be in.
+const MODES: [Mode; 5] = [
+    Mode::Instantiated,
+    Mode::InitializationMode,
+    Mode::StepMode,
+    Mode::Terminated,
+    Mode::Fatal,
+];
+
 /// One value reference's entry.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Access {
@@ -61,16 +70,9 @@ impl Access {
     };
 
     fn of(v: &Variable) -> Self {
-        let modes = [
-            Mode::Instantiated,
-            Mode::InitializationMode,
-            Mode::StepMode,
-            Mode::Terminated,
-            Mode::Fatal,
-        ];
         Access {
             ty: Some(v.ty),
-            settable_in: modes
+            settable_in: MODES
                 .into_iter()
                 .filter(|&m| set_refusal(v, m).is_none())
                 .fold(0, |mask, m| mask | m.bit()),
@@ -124,13 +126,6 @@ mod tests {
     /// values around each bound.
     #[test]
     fn admits_exactly_what_the_checks_allow() {
-        let modes = [
-            Mode::Instantiated,
-            Mode::InitializationMode,
-            Mode::StepMode,
-            Mode::Terminated,
-            Mode::Fatal,
-        ];
         for prepared in models() {
             let table = AccessTable::new(&prepared.variables);
             for v in &prepared.variables {
@@ -140,7 +135,7 @@ mod tests {
                 for bound in [v.min, v.max].into_iter().flatten() {
                     probes.extend([bound, bound.next_up(), bound.next_down()]);
                 }
-                for mode in modes {
+                for mode in MODES {
                     for ty in [VarType::Float64, VarType::Int32, VarType::Boolean] {
                         let numbers: Vec<Option<f64>> = match ty {
                             VarType::Boolean => vec![None],

@@ -1042,17 +1042,7 @@ fn partials(c: &Config, v: &Values, unknown: ValueRef, known: ValueRef) -> Optio
     }
     let k = measured_input?;
     if !c.use_measured {
-        return [
-            vr::X_ACT,
-            vr::Y_ACT,
-            vr::PHI_ACT,
-            vr::DEV_X,
-            vr::DEV_Y,
-            vr::DEV_PHI,
-            vr::DEV_XY,
-        ]
-        .contains(&unknown)
-        .then_some(0.0);
+        return ACTUAL.contains(&unknown).then_some(0.0);
     }
     // x_act = FK(θ_meas, δ_meas): its derivative is J at the actual configuration.
     let actual = Pose::new(v.f64(vr::X_ACT), v.f64(vr::Y_ACT), v.f64(vr::PHI_ACT));
