@@ -237,3 +237,67 @@ fn linear_bound_is_eq14_and_infinite_when_any_row_is() {
         );
     }
 }
+
+/// Table I with every length times `l` (the prismatic range too).
+fn scaled_table_i(l: f64) -> Geometry {
+    let mut p = GeometryParams::table_i();
+    for i in 0..3 {
+        p.base[i] = p.base[i] * l;
+        p.platform[i] = p.platform[i] * l;
+        p.proximal[i] *= l;
+        p.distal[i] *= l;
+    }
+    (p.delta_min, p.delta_max) = (p.delta_min * l, p.delta_max * l);
+    Geometry::new(p).unwrap()
+}
+
+/// Dimensional homogeneity: a manipulator `l` times as large, with the prismatic error `l` times
+/// as large and the same rotary errors, deviates `l` times as far (x, y, Δxy) and turns as much
+/// (φ). The library's worst case at l = 10³ and 10⁶, divided by l, is the reference's at Table I
+/// itself. Metres and square metres mixed up anywhere (the corner pruning compares deviations
+/// with their error bounds) would show at these scales, not at one.
+#[test]
+fn worst_case_scales_with_the_size_of_the_manipulator() {
+    let g = Geometry::table_i();
+    let p = *g.params();
+    let mut rng = ChaCha8Rng::seed_from_u64(29);
+    for l in [1e3, 1e6] {
+        let big = scaled_table_i(l);
+        let mut compared = 0;
+        while compared < 150 {
+            let pose = Pose::new(
+                rng.random_range(-0.1..1.3),
+                rng.random_range(-0.2..1.2),
+                rng.random_range(-1.2..1.2),
+            );
+            let delta = rng.random_range(-0.5..=0.5);
+            let mode = WorkingMode::all()[rng.random_range(0..8)];
+            let scale = [1.0, 3.0, 10.0, 30.0][rng.random_range(0..4)];
+            let e = JointErrors::paper().values().map(|v| v * scale);
+            let errors = JointErrors::new(e).unwrap();
+            let Ok(ev) = evaluate(&g, &pose, delta, mode, &errors) else {
+                continue;
+            };
+            if ev.singular() {
+                continue;
+            }
+            let Some((r, _)) = reference_worst_case(&p, &pose, ev.ik.actuators(), e) else {
+                continue;
+            };
+            let big_pose = Pose::new(pose.x * l, pose.y * l, pose.phi);
+            let big_errors = JointErrors::new([e[0], e[1], e[2], e[3] * l]).unwrap();
+            let big_ev = evaluate(&big, &big_pose, delta * l, mode, &big_errors).unwrap();
+            let w = nonlinear_worst_case(&big, &big_ev.ik, &big_errors)
+                .unwrap_or_else(|err| panic!("l {l}, at {pose:?}, δ {delta}, {mode:?}: {err}"));
+            for (a, b) in [w.x / l, w.y / l, w.phi, w.xy / l].into_iter().zip(r) {
+                assert!(
+                    (a - b).abs() <= 1e-9 * b + 1e-13,
+                    "l {l}, at {pose:?}, δ {delta}, {mode:?}, scale {scale}: \
+                     library / l {:?}, reference {r:?}",
+                    [w.x / l, w.y / l, w.phi, w.xy / l]
+                );
+            }
+            compared += 1;
+        }
+    }
+}
