@@ -11,27 +11,23 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use prrr::fmi::package::{package_all, Target};
 use prrr::harness::{Fmu, Instance, Logging};
 use prrr::models::drive::vr as drive_vr;
 use prrr::models::manipulator::variables::vr;
 use prrr::system::robot::DRIVE_INTERNAL_STEP;
 
-/// The manipulator FMUs (FMI 2, FMI 3), packaged into a temporary folder.
-fn packaged(dir: &std::path::Path) -> [PathBuf; 2] {
-    // The library cargo built for this bench, next to the bench binary in `deps/`.
-    let library = std::env::current_exe()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join(format!(
-            "{}prrr{}",
-            std::env::consts::DLL_PREFIX,
-            std::env::consts::DLL_SUFFIX
-        ));
-    package_all(dir, &library, Target::host().unwrap())
-        .expect("packaging (cargo build --release first)");
-    ["fmi2", "fmi3"].map(|v| dir.join(format!("manipulator-{v}.fmu")))
+/// A shipped FMU: in `fmus/` as `scripts/package` wrote it (or `$PRRR_FMU_DIR`).
+fn shipped(name: &str) -> PathBuf {
+    let dir = std::env::var_os("PRRR_FMU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus"));
+    let path = dir.join(name);
+    assert!(
+        path.is_file(),
+        "{}: run scripts/package first",
+        path.display()
+    );
+    path
 }
 
 /// One drive's part of a system step, and its calls alone.
@@ -95,10 +91,10 @@ fn initialized(fmu: &Fmu, operating_mode: i32) -> Instance {
 }
 
 fn bench(c: &mut Criterion) {
-    let dir = tempfile::tempdir().unwrap();
     let h = 1e-3;
-    for (version, path) in ["fmi2", "fmi3"].into_iter().zip(packaged(dir.path())) {
-        let drive = Fmu::open(dir.path().join(format!("drive-{version}.fmu"))).unwrap();
+    for version in ["fmi2", "fmi3"] {
+        let path = shipped(&format!("manipulator-{version}.fmu"));
+        let drive = Fmu::open(shipped(&format!("drive-{version}.fmu"))).unwrap();
         bench_drive(c, version, &drive);
         let fmu = Fmu::open(path).unwrap();
 

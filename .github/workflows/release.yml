@@ -32,8 +32,8 @@ jobs:
           name: x86_64-linux
           path: |
             target/ship/prrr
-            target/ship/libprrr.so
-            target/ship/libprrr.so.debug
+            target/ship/libprrr_*.so
+            target/ship/libprrr_*.so.debug
 
   windows:
     runs-on: windows-latest
@@ -42,30 +42,30 @@ jobs:
       - uses: dtolnay/rust-toolchain@stable
       - name: LLVM for bindgen (fmi-sys)
         run: choco install llvm -y
-      - name: cargo build --release --lib
+      - name: cargo build --release (the FMU libraries, one per model)
         shell: bash
         run: |
           export RUSTFLAGS="--remap-path-prefix=$(pwd -W)=/prrr --remap-path-prefix=$USERPROFILE/.cargo=/cargo"
-          cargo build --release --locked --lib
+          cargo build --release --locked -p prrr-fmu-manipulator -p prrr-fmu-drive
       - uses: actions/upload-artifact@v4
         with:
           name: x86_64-windows
-          path: target/release/prrr.dll
+          path: target/release/prrr_*.dll
 
   macos:
     runs-on: macos-14 # Apple silicon
     steps:
       - uses: actions/checkout@v4
       - uses: dtolnay/rust-toolchain@stable
-      - name: cargo build --release --lib
+      - name: cargo build --release (the FMU libraries, one per model)
         run: |
           export RUSTFLAGS="--remap-path-prefix=$(pwd)=/prrr --remap-path-prefix=$HOME/.cargo=/cargo"
-          cargo build --release --locked --lib
-          strip -x target/release/libprrr.dylib
+          cargo build --release --locked -p prrr-fmu-manipulator -p prrr-fmu-drive
+          strip -x target/release/libprrr_*.dylib
       - uses: actions/upload-artifact@v4
         with:
           name: aarch64-darwin
-          path: target/release/libprrr.dylib
+          path: target/release/libprrr_*.dylib
 
   merge:
     needs: [linux, windows, macos]
@@ -80,10 +80,11 @@ jobs:
       - name: prrr package --binary ... (every platform folder in every FMU)
         run: |
           chmod +x built/x86_64-linux/prrr
+          args=()
+          for f in built/x86_64-windows/*.dll; do args+=(--binary "x86_64-windows=$f"); done
+          for f in built/aarch64-darwin/*.dylib; do args+=(--binary "aarch64-darwin=$f"); done
           built/x86_64-linux/prrr package --out-dir fmus \
-            --library built/x86_64-linux/libprrr.so \
-            --binary x86_64-windows=built/x86_64-windows/prrr.dll \
-            --binary aarch64-darwin=built/aarch64-darwin/libprrr.dylib
+            --library-dir built/x86_64-linux "${args[@]}"
       - name: validate (fmpy)
         run: |
           .venv/bin/python -c '

@@ -1,11 +1,11 @@
 //! The FMUs the system runs: found in a folder, and packaged in-process from this program's own
-//! library (as `prrr package` does) when they are missing or stale.
+//! libraries next to this program (as `prrr package` does) when they are missing or stale.
 
 use std::path::{Path, PathBuf};
 
 use crate::fmi::description::FmiVersion;
-use crate::fmi::package::{default_library, fmu_file_name, package_if_stale, Target};
-use crate::fmi::registry;
+use crate::models::catalog;
+use crate::package::{default_library_dir, fmu_file_name, package_if_stale, Target};
 
 use super::SystemError;
 
@@ -20,7 +20,7 @@ impl FmuSet {
     /// Where `prrr package` puts them in `dir`.
     pub fn in_dir(dir: &Path, version: FmiVersion) -> Self {
         let file = |model: &str| {
-            let prepared = registry::by_name(model).expect("the model is registered");
+            let prepared = catalog().by_name(model).expect("the model is registered");
             dir.join(fmu_file_name(prepared, version))
         };
         Self {
@@ -31,13 +31,23 @@ impl FmuSet {
 }
 
 /// The FMUs in `dir`, after packaging every model there if any archive is missing or differs
-/// from what this build would write. Returns them and the files (re)written.
+/// from what this build would write, from the FMU libraries next to this program (`target/ship/`
+/// for `target/ship/prrr`). Returns them and the files (re)written.
 pub fn ensure_fmus(dir: &Path, version: FmiVersion) -> Result<(FmuSet, Vec<PathBuf>), SystemError> {
-    let target = Target::host().ok_or(crate::fmi::package::PackageError::UnknownHost)?;
-    let library = default_library().map_err(|source| SystemError::Io {
+    let lib_dir = default_library_dir().map_err(|source| SystemError::Io {
         path: PathBuf::from("<current executable>"),
         source,
     })?;
-    let written = package_if_stale(dir, &library, target)?;
+    ensure_fmus_from(dir, &lib_dir, version)
+}
+
+/// [`ensure_fmus`] with the FMU libraries (cargo's file names) taken from `lib_dir`.
+pub fn ensure_fmus_from(
+    dir: &Path,
+    lib_dir: &Path,
+    version: FmiVersion,
+) -> Result<(FmuSet, Vec<PathBuf>), SystemError> {
+    let target = Target::host().ok_or(crate::package::PackageError::UnknownHost)?;
+    let written = package_if_stale(dir, lib_dir, target)?;
     Ok((FmuSet::in_dir(dir, version), written))
 }

@@ -12,11 +12,11 @@ pub mod robot;
 
 use std::path::PathBuf;
 
-use crate::fmi::package::PackageError;
 use crate::harness::master::{simulate_system, Coupling, FmuCache, MasterOptions};
 use crate::harness::simulation::SimulationResult;
 use crate::harness::system::System;
 use crate::harness::HarnessError;
+use crate::package::PackageError;
 
 use fmus::FmuSet;
 use report::Summary;

@@ -9,8 +9,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 use prrr::fmi::description::FmiVersion;
-use prrr::fmi::package::description_file_name;
-use prrr::fmi::registry::models;
+use prrr::package::description_file_name;
 use quick_xml::events::Event;
 use quick_xml::Reader;
 
@@ -18,9 +17,9 @@ use quick_xml::Reader;
 fn checked_in_descriptions_are_current() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
     if std::env::var_os("PRRR_WRITE_DESCRIPTIONS").is_some() {
-        prrr::fmi::package::write_descriptions(&dir).unwrap();
+        prrr::package::write_descriptions(&dir).unwrap();
     }
-    for p in models() {
+    for p in prrr::models::catalog().models() {
         for version in FmiVersion::BOTH {
             let path = dir.join(description_file_name(p, version));
             let on_disk = std::fs::read_to_string(&path).unwrap_or_default();
@@ -175,7 +174,7 @@ fn legal(c: &str, v: &str, i: Option<&str>) -> bool {
 
 #[test]
 fn descriptions_are_sane_fmi_interfaces() {
-    for p in models() {
+    for p in prrr::models::catalog().models() {
         for version in FmiVersion::BOTH {
             let rendered = p.rendered(version);
             let elements = parse(&rendered.xml);
@@ -319,7 +318,7 @@ fn descriptions_are_sane_fmi_interfaces() {
 
 #[test]
 fn the_token_changes_with_the_interface() {
-    let p = &models()[0];
+    let p = &prrr::models::catalog().models()[0];
     let mut vars = p.variables.clone();
     vars[1].description = "changed";
     let changed = prrr::fmi::description::render(p.info(), &vars, FmiVersion::Fmi3);

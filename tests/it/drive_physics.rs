@@ -5,12 +5,11 @@
 use prrr::fmi::instance::Instance;
 use prrr::fmi::logger::{Logger, Sink};
 use prrr::fmi::model::ModelContext;
-use prrr::fmi::registry;
 use prrr::fmi::Status;
 use prrr::models::drive::vr;
 
 fn drive(params: &[(u32, f64)], ints: &[(u32, i32)]) -> Instance {
-    let prepared = registry::by_name("drive").unwrap();
+    let prepared = prrr::models::catalog().by_name("drive").unwrap();
     let ctx = ModelContext {
         instance_name: "physics".into(),
         resource_dir: None,
@@ -263,7 +262,7 @@ fn results_do_not_depend_on_the_communication_step() {
 
 #[test]
 fn unstable_parameter_combinations_are_refused_at_initialization() {
-    let prepared = registry::by_name("drive").unwrap();
+    let prepared = prrr::models::catalog().by_name("drive").unwrap();
     let ctx = ModelContext {
         instance_name: "bad".into(),
         resource_dir: None,

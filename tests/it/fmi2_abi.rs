@@ -1,8 +1,8 @@
 //! The FMI 2.0 C ABI called directly: lifecycle, call-order guard, argument checks, FMU state,
 //! directional derivatives, resources, logging, threads.
 
+use crate::abi::fmi2::*;
 use crate::common::*;
-use prrr::fmi::fmi2::*;
 use prrr::models::drive::vr;
 
 fn contains(messages: &[String], needle: &str) -> bool {

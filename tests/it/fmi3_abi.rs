@@ -1,8 +1,8 @@
 //! The FMI 3.0 C ABI called directly: lifecycle, call-order guard, argument checks, FMU state,
 //! derivatives, dependencies, resources, threads.
 
+use crate::abi::fmi3::*;
 use crate::common::*;
-use prrr::fmi::fmi3::*;
 use prrr::models::drive::vr;
 
 fn contains(messages: &[String], needle: &str) -> bool {

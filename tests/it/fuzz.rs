@@ -5,10 +5,10 @@
 
 use std::ptr::{null, null_mut};
 
+use crate::abi::fmi2::*;
+use crate::abi::fmi3::*;
 use crate::common::fuzz::{any_real, fmi2_call, fmi3_call, Target};
 use crate::common::*;
-use prrr::fmi::fmi2::*;
-use prrr::fmi::fmi3::*;
 use prrr::models::drive::vr;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -17,7 +17,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::time::Instant;
 
 use crate::hostile_common::{Inst, Value, DISCARD, ERROR, OK, WARNING};
-use prrr::fmi::registry::{self, Prepared};
+use prrr::fmi::registry::Prepared;
 use prrr::fmi::variables::{Causality, VarType, Variability, Variable};
 use prrr::fmi::FmiVersion;
 use prrr::models::drive::MAX_INTERNAL_STEPS_PER_CALL;
@@ -25,11 +25,11 @@ use prrr::models::drive::MAX_INTERNAL_STEPS_PER_CALL;
 const H: f64 = 1e-3;
 
 fn drive() -> &'static Prepared {
-    registry::by_name("drive").unwrap()
+    prrr::models::catalog().by_name("drive").unwrap()
 }
 
 fn manipulator() -> &'static Prepared {
-    registry::by_name("manipulator").unwrap()
+    prrr::models::catalog().by_name("manipulator").unwrap()
 }
 
 fn var(p: &'static Prepared, name: &str) -> &'static Variable {

@@ -3,11 +3,20 @@
 //! harness, ...) are shared helpers. One binary links the crate once instead of once per file.
 //! Run one module with `cargo test --release --test it MODULE::`.
 
+/// Both models' FMI 2 / FMI 3 ABI, in-process: the functions a shipped FMU library exports
+/// (`prrr_fmi_export::export_fmu!`), here callable from Rust, with a catalog of both models so
+/// that instantiate picks one by its token. The shipped libraries themselves are tested through
+/// `harness_common` and `shipped_binaries`.
+mod abi {
+    prrr::fmi::export_fmu!(in_process: prrr::models::MODELS);
+}
+
 mod common;
 mod harness_common;
 mod hostile_common;
 mod manipulator_common;
 
+mod access_table;
 mod cli_kinematics;
 mod descriptions;
 mod drive_fmu;
@@ -26,6 +35,7 @@ mod manipulator_importers;
 mod master_reference;
 mod model_description;
 mod nonlinear_reference;
+mod one_model_per_binary;
 mod paper_tables;
 mod pattern_brute_force;
 mod planning;

@@ -6,10 +6,10 @@
 
 use std::ptr::null;
 
+use crate::abi::fmi2::*;
+use crate::abi::fmi3::*;
 use crate::common::fuzz::{fmi2_call, fmi3_call, Target};
 use crate::common::*;
-use prrr::fmi::fmi2::*;
-use prrr::fmi::fmi3::*;
 use prrr::models::manipulator::variables::vr;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

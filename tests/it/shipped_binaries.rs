@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use object::read::elf::{ElfFile64, FileHeader as _};
 use object::{Object as _, ObjectSection as _};
-use prrr::fmi::package::exported_names;
+use prrr::package::exported_names;
 
 const MIB: u64 = 1 << 20;
 

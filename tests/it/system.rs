@@ -15,7 +15,7 @@ use prrr::harness::ssp::{read_model_description, write_ssp, SSD_NAME};
 use prrr::harness::system::{Connection, Port};
 use prrr::harness::{Causality, Logging, Value};
 use prrr::planning::method::Method;
-use prrr::system::fmus::{ensure_fmus, FmuSet};
+use prrr::system::fmus::{ensure_fmus_from, FmuSet};
 use prrr::system::robot::{recorded, robot_system, RobotOptions, DRIVE_INTERNAL_STEP, JOINTS};
 use quick_xml::events::Event;
 use quick_xml::Reader;
@@ -469,6 +469,25 @@ fn a_connection_to_a_variable_that_does_not_exist_is_refused_by_name() {
 #[test]
 fn fmus_are_packaged_only_when_missing_or_stale() {
     let dir = scratch().join(format!("staleness {}", std::process::id()));
+    // The shipped libraries, out of the shipped FMUs, under cargo's file names.
+    let lib_dir = scratch().join(format!("staleness libraries {}", std::process::id()));
+    std::fs::create_dir_all(&lib_dir).unwrap();
+    let target = prrr::package::Target::host().unwrap();
+    for prepared in prrr::models::catalog().models() {
+        let id = prepared.info().model_identifier;
+        let fmu = harness_common::packaged()
+            .join(prrr::package::fmu_file_name(prepared, FmiVersion::Fmi3));
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();
+        let mut entry = zip
+            .by_name(&format!(
+                "binaries/x86_64-linux/{}",
+                target.library_name(id)
+            ))
+            .unwrap();
+        let mut out = std::fs::File::create(lib_dir.join(target.cargo_library_name(id))).unwrap();
+        std::io::copy(&mut entry, &mut out).unwrap();
+    }
+    let ensure_fmus = |dir: &std::path::Path, version| ensure_fmus_from(dir, &lib_dir, version);
     let (set, written) = ensure_fmus(&dir, FmiVersion::Fmi2).unwrap();
     assert_eq!(written.len(), 4, "missing: all packaged");
     assert!(set.manipulator.is_file() && set.drive.is_file());

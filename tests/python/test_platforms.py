@@ -33,11 +33,12 @@ HEADERS = pathlib.Path(fmpy.__file__).parent / "c-code"
 SECTION = re.compile(r"Functions for (?:FMI2 for )?(Model Exchange|Co-Simulation|Scheduled Execution)")
 INTERFACE = {"Model Exchange": "ModelExchange", "Co-Simulation": "CoSimulation", "Scheduled Execution": "ScheduledExecution"}
 
-# (zig target, prrr platform, file name, FMI 2 folder or None when FMI 2 has none left for it)
+# (zig target, prrr platform, file name of a model's library, FMI 2 folder or None when FMI 2 has
+# none left for it). One library per model: its file name tells `prrr package` which FMU it is for.
 FOREIGN = [
-    ("x86_64-windows-gnu", "x86_64-windows", "prrr.dll", "win64"),
-    ("aarch64-macos", "aarch64-darwin", "libprrr.dylib", "darwin64"),
-    ("aarch64-linux-gnu", "aarch64-linux", "libprrr.so", None),  # linux64 keeps the x86-64 one
+    ("x86_64-windows-gnu", "x86_64-windows", "{}.dll", "win64"),
+    ("aarch64-macos", "aarch64-darwin", "lib{}.dylib", "darwin64"),
+    ("aarch64-linux-gnu", "aarch64-linux", "lib{}.so", None),  # linux64 keeps the x86-64 one
 ]
 
 
@@ -69,11 +70,22 @@ def zig(*args: str) -> None:
     assert out.returncode == 0, f"zig {' '.join(args)} failed (is ziglang installed? run scripts/setup):\n{out.stderr}"
 
 
-def c_library(functions: list[str]) -> str:
+def c_library(functions: list[str], marker: str = "") -> str:
+    """C source exporting `functions`; `marker` adds a function that makes the bytes differ."""
     lines = ["#if defined(_WIN32)", "#define EXPORT __declspec(dllexport)", "#else",
              '#define EXPORT __attribute__((visibility("default")))', "#endif"]
     lines += [f"EXPORT int {name}(void) {{ return 0; }}" for name in functions]
+    if marker:
+        lines.append(f"EXPORT int test_library_of_{marker}(void) {{ return 0; }}")
     return "\n".join(lines) + "\n"
+
+
+def identifiers() -> list[str]:
+    """The modelIdentifier of every shipped model."""
+    found = set()
+    for md in model_descriptions():
+        found.add(ET.fromstring(md).find("CoSimulation").get("modelIdentifier"))
+    return sorted(found)
 
 
 def model_descriptions() -> list[str]:
@@ -87,14 +99,18 @@ def model_descriptions() -> list[str]:
 @functools.cache
 def _foreign_dir(root: str) -> pathlib.Path:
     root_path = pathlib.Path(root)
-    # One library for all four FMUs: the union of what each description promises.
+    # One library per model (distinct bytes), each exporting the union of what the
+    # descriptions promise.
     functions = sorted({f for md in model_descriptions() for f in promised_functions(md)})
     assert len(functions) > 50 and "fmi2DoStep" in functions and "fmi3DoStep" in functions
-    source = root_path / "fmi.c"
-    source.write_text(c_library(functions))
-    for zig_target, _, file, _ in FOREIGN:
+    for zig_target, _, _, _ in FOREIGN:
         (root_path / zig_target).mkdir()
-        zig("cc", "-target", zig_target, "-shared", "-fPIC", "-O1", "-o", str(root_path / zig_target / file), str(source))
+    for identifier in identifiers():
+        source = root_path / f"{identifier}.c"
+        source.write_text(c_library(functions, identifier))
+        for zig_target, _, file, _ in FOREIGN:
+            out = root_path / zig_target / file.format(identifier)
+            zig("cc", "-target", zig_target, "-shared", "-fPIC", "-O1", "-o", str(out), str(source))
     return root_path
 
 
@@ -113,7 +129,7 @@ def package(prrr_bin, out: pathlib.Path, binaries: list[str]) -> subprocess.Comp
 @pytest.fixture(scope="session")
 def merged(prrr_bin, foreign, tmp_path_factory) -> pathlib.Path:
     out = tmp_path_factory.mktemp("merged fmus")
-    done = package(prrr_bin, out, [f"{p}={foreign / t / f}" for t, p, f, _ in FOREIGN])
+    done = package(prrr_bin, out, [f"{p}={foreign / t / f.format(i)}" for t, p, f, _ in FOREIGN for i in identifiers()])
     assert done.returncode == 0, done.stderr
     return out
 
@@ -142,7 +158,8 @@ def test_merged_fmus_validate_and_hold_every_platform(merged, foreign, name):
             if folder is None:
                 continue
             suffix = pathlib.Path(file).suffix
-            expected[f"binaries/{folder}/{identifier}{suffix}"] = (foreign / zig_target / file).read_bytes()
+            # This model's own library, not the other model's.
+            expected[f"binaries/{folder}/{identifier}{suffix}"] = (foreign / zig_target / file.format(identifier)).read_bytes()
         assert binaries == sorted(expected)
         for entry, data in expected.items():
             assert z.read(entry) == data, entry
@@ -153,11 +170,11 @@ def test_merged_fmus_validate_and_hold_every_platform(merged, foreign, name):
 
 def test_a_library_of_another_architecture_is_refused(prrr_bin, foreign, tmp_path):
     # The AArch64 Linux library offered as the macOS one, and as the Windows one.
-    arm_linux = foreign / "aarch64-linux-gnu" / "libprrr.so"
+    arm_linux = foreign / "aarch64-linux-gnu" / "libprrr_drive.so"
     done = package(prrr_bin, tmp_path / "out", [f"aarch64-darwin={arm_linux}"])
     assert done.returncode != 0
     assert str(arm_linux) in done.stderr and "aarch64-darwin" in done.stderr and "MachO" in done.stderr, done.stderr
-    dll = foreign / "x86_64-windows-gnu" / "prrr.dll"
+    dll = foreign / "x86_64-windows-gnu" / "prrr_drive.dll"
     done = package(prrr_bin, tmp_path / "out", [f"aarch64-linux={dll}"])
     assert done.returncode != 0 and "Pe X86_64" in done.stderr and "Elf Aarch64" in done.stderr, done.stderr
 
@@ -165,7 +182,8 @@ def test_a_library_of_another_architecture_is_refused(prrr_bin, foreign, tmp_pat
 def test_a_library_missing_a_promised_function_is_refused(prrr_bin, tmp_path):
     functions = [f for f in promised_functions(model_descriptions()[0]) if f != "fmi2DoStep"]
     (tmp_path / "fmi.c").write_text(c_library(functions + ["fmi3DoStep"]))
-    lib = tmp_path / "prrr.dll"
+    identifier = ET.fromstring(model_descriptions()[0]).find("CoSimulation").get("modelIdentifier")
+    lib = tmp_path / f"{identifier}.dll"
     zig("cc", "-target", "x86_64-windows-gnu", "-shared", "-O1", "-o", str(lib), str(tmp_path / "fmi.c"))
     done = package(prrr_bin, tmp_path / "out", [f"x86_64-windows={lib}"])
     assert done.returncode != 0
@@ -173,5 +191,15 @@ def test_a_library_missing_a_promised_function_is_refused(prrr_bin, tmp_path):
 
 
 def test_an_unknown_platform_is_refused(prrr_bin, foreign, tmp_path):
-    done = package(prrr_bin, tmp_path / "out", [f"win64={foreign / 'x86_64-windows-gnu' / 'prrr.dll'}"])
+    done = package(prrr_bin, tmp_path / "out", [f"win64={foreign / 'x86_64-windows-gnu' / 'prrr_drive.dll'}"])
     assert done.returncode != 0 and "unknown platform" in done.stderr and "x86_64-windows" in done.stderr
+
+
+def test_a_library_named_after_no_model_is_refused(prrr_bin, foreign, tmp_path):
+    odd = tmp_path / "prrr.dll"
+    odd.write_bytes((foreign / "x86_64-windows-gnu" / "prrr_drive.dll").read_bytes())
+    done = package(prrr_bin, tmp_path / "out", [f"x86_64-windows={odd}"])
+    assert done.returncode != 0, done.stderr
+    assert "cannot tell which FMU" in done.stderr and str(odd) in done.stderr, done.stderr
+    for identifier in identifiers():
+        assert identifier in done.stderr, done.stderr

@@ -6,8 +6,8 @@
 use std::ffi::c_void;
 use std::ptr::{null, null_mut};
 
-use prrr::fmi::fmi2::*;
-use prrr::fmi::fmi3::*;
+use crate::abi::fmi2::*;
+use crate::abi::fmi3::*;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 

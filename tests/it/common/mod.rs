@@ -9,11 +9,11 @@ use std::collections::BTreeMap;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::{Mutex, Once};
 
+use crate::abi::fmi2::*;
+use crate::abi::fmi3::*;
 use fmi_sys::fmi2 as sys2;
 use fmi_sys::fmi3 as sys3;
-use prrr::fmi::fmi2::*;
-use prrr::fmi::fmi3::*;
-use prrr::fmi::registry::{self, Prepared};
+use prrr::fmi::registry::Prepared;
 
 pub const OK: u32 = 0;
 pub const WARNING: u32 = 1;
@@ -22,11 +22,15 @@ pub const ERROR: u32 = 3;
 pub const FATAL: u32 = 4;
 
 pub fn drive() -> &'static Prepared {
-    registry::by_name("drive").expect("drive is registered")
+    prrr::models::catalog()
+        .by_name("drive")
+        .expect("drive is registered")
 }
 
 pub fn manipulator() -> &'static Prepared {
-    registry::by_name("manipulator").expect("manipulator is registered")
+    prrr::models::catalog()
+        .by_name("manipulator")
+        .expect("manipulator is registered")
 }
 
 pub fn cstring(s: &str) -> CString {

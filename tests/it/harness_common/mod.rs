@@ -86,18 +86,6 @@ pub fn lag_fmu(version: &str) -> PathBuf {
         .clone()
 }
 
-/// The shared library cargo built for this test run. `cargo test` leaves it in `deps/`, next to
-/// the test binaries; `target/<profile>/libprrr.so` is only refreshed by `cargo build` and may be
-/// stale. Not what ships: the FMUs under test come from [`packaged`].
-pub fn library() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    exe.parent().unwrap().join(format!(
-        "{}prrr{}",
-        std::env::consts::DLL_PREFIX,
-        std::env::consts::DLL_SUFFIX
-    ))
-}
-
 /// The folder with the project's shipped FMUs: what `scripts/package` wrote into `fmus/` (or
 /// `$PRRR_FMU_DIR`), checked once per test binary to be present and to hold this source's model
 /// descriptions. The tests run on exactly the archives that ship; they never package their own.
@@ -121,8 +109,8 @@ pub fn shipped_fmu_dir() -> PathBuf {
 /// sources (its model description is not the one this build renders).
 pub fn assert_shipped_fmus_are_current(dir: &Path) {
     use prrr::fmi::description::FmiVersion;
-    use prrr::fmi::package::fmu_file_name;
-    for prepared in prrr::fmi::registry::models() {
+    use prrr::package::fmu_file_name;
+    for prepared in prrr::models::catalog().models() {
         for version in FmiVersion::BOTH {
             let path = dir.join(fmu_file_name(prepared, version));
             let archive = std::fs::File::open(&path)

@@ -7,8 +7,8 @@
 use std::ffi::c_void;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use prrr::fmi::fmi2::*;
-use prrr::fmi::fmi3::*;
+use crate::abi::fmi2::*;
+use crate::abi::fmi3::*;
 use prrr::fmi::registry::Prepared;
 use prrr::fmi::variables::{VarType, Variable};
 use prrr::fmi::FmiVersion;

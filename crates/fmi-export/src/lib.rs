@@ -1,0 +1,54 @@
+//! The FMI export layer, model-agnostic: a model supplies a static variable table and implements
+//! [`Model`]; this layer turns it into FMI 2.0 and FMI 3.0 Co-Simulation FMUs.
+//!
+//! | module | job |
+//! | --- | --- |
+//! | [`variables`], [`units`] | the static variable table (single source of truth) |
+//! | [`model`] | the [`Model`] trait, [`ModelInfo`], [`ModelEntry`] |
+//! | [`description`] | both `modelDescription.xml` and their GUID / instantiation token |
+//! | [`registry`] | the models this library carries, prepared once |
+//! | [`instance`] | one instance: modes, checks, time, derivatives, FMU-state framing |
+//! | [`access`] | per value reference, what get and set check (derived from the table) |
+//! | [`values`], [`state`] | value store; versioned byte format of FMU states |
+//! | [`logger`], [`status`] | logging through the importer's callback; call status |
+//! | [`ffi`], [`common`], [`resources`] | panic boundary and C helpers shared by both ABIs |
+//! | [`abi`] | the C ABI as one table per FMI version, and [`export_fmu!`] |
+//! | [`fmi2`], [`fmi3`] | the model-agnostic implementation of each table row |
+//!
+//! The layer names no model: each model's FMU library (a cdylib crate of one line) invokes
+//! [`export_fmu!`] with its [`ModelEntry`], so each FMU's binary carries its model only and
+//! refuses any other GUID / instantiation token.
+
+pub mod abi;
+pub mod access;
+pub(crate) mod common;
+pub mod description;
+pub mod ffi;
+pub mod fmi2;
+pub mod fmi3;
+pub mod instance;
+pub mod logger;
+pub mod model;
+pub mod registry;
+pub mod resources;
+pub mod state;
+pub mod status;
+pub mod units;
+pub mod values;
+pub mod variables;
+
+pub use description::FmiVersion;
+pub use logger::Logger;
+pub use model::{
+    DefaultExperiment, Model, ModelContext, ModelEntry, ModelError, ModelInfo, Resource,
+};
+pub use registry::Catalog;
+pub use status::Status;
+pub use values::Values;
+pub use variables::{Causality, Initial, ValueRef, Variability, Variable};
+
+#[doc(hidden)]
+pub mod __private {
+    pub use fmi_sys;
+    pub use pastey;
+}

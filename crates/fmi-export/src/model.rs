@@ -1,0 +1,158 @@
+//! What a model provides to the export layer: a static description ([`ModelInfo`]) and an
+//! implementation of [`Model`], bundled as a [`ModelEntry`] that the model's FMU library passes to [`crate::export_fmu!`].
+//!
+//! The layer does everything version-specific: state machine, argument and value checks, logging,
+//! time keeping, FMU-state framing. A model only sees checked values in a [`Values`] store.
+
+use std::path::{Path, PathBuf};
+
+use super::logger::Logger;
+use super::state::{Reader, Writer};
+use super::values::Values;
+use super::variables::{ValueRef, Variable};
+
+/// A model's behaviour. Implementations must not allocate in `step`/`evaluate` where avoidable:
+/// they run in the importer's hot loop.
+pub trait Model: Send {
+    /// Derives the initial state from parameters and start values and computes calculated
+    /// parameters and outputs. The layer calls it whenever a value is read during initialization
+    /// mode after a set, and a last time in exit-initialization: it must depend only on `values`.
+    /// `values.time()` is the start time.
+    fn initialize(&mut self, values: &mut Values, log: &Logger) -> Result<(), ModelError>;
+
+    /// Recomputes outputs and calculated parameters from the current state and the current inputs
+    /// and tunable parameters, without advancing time (called lazily before a read after a set).
+    fn evaluate(&mut self, values: &mut Values);
+
+    /// Completes outputs the model computes only on demand (costly ones an importer may never
+    /// read): the layer calls it before it reads `requested` (or uses them for derivatives)
+    /// and, with `None` (all of them), before it saves the state. Models whose outputs are
+    /// always complete keep the default.
+    fn complete_outputs(
+        &mut self,
+        _values: &mut Values,
+        _requested: Option<&[ValueRef]>,
+        _log: &Logger,
+    ) {
+    }
+
+    /// Advances the state from `t` to `t + h` and writes the outputs at `t + h`. The layer has
+    /// checked `h > 0` and the communication point; it sets `values.time()` after success.
+    fn step(&mut self, values: &mut Values, t: f64, h: f64, log: &Logger)
+        -> Result<(), ModelError>;
+
+    /// The analytic partial derivative ∂`unknown`/∂`known` at the current point, for directional
+    /// derivatives; `None` when the model cannot provide it (the call then fails with Error).
+    /// The layer only asks for outputs/calculated parameters w.r.t. inputs/parameters.
+    fn partial_derivative(
+        &self,
+        values: &Values,
+        unknown: ValueRef,
+        known: ValueRef,
+    ) -> Option<f64>;
+
+    /// Appends the model's internal state (everything not in `values`) to `w`. Include a version
+    /// byte of your own so later formats can still read old states.
+    fn save_state(&self, w: &mut Writer);
+
+    /// Restores what `save_state` wrote.
+    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), String>;
+}
+
+/// A model failure reported by `initialize` or `step`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct ModelError {
+    /// Fatal errors make the instance unusable; others terminate it (it can still be reset).
+    pub fatal: bool,
+    /// The model refused the call before changing anything, and the same call with other
+    /// arguments (a smaller communication step) may succeed: the layer returns Discard and the
+    /// instance stays in its mode.
+    pub retry: bool,
+    pub message: String,
+}
+
+impl ModelError {
+    pub fn error(message: impl Into<String>) -> Self {
+        ModelError {
+            fatal: false,
+            retry: false,
+            message: message.into(),
+        }
+    }
+
+    /// A refusal that left the state unchanged and may be retried (Discard, see the `retry` field).
+    pub fn retry(message: impl Into<String>) -> Self {
+        ModelError {
+            retry: true,
+            ..ModelError::error(message)
+        }
+    }
+}
+
+/// What a model learns at instantiation.
+#[derive(Debug, Clone)]
+pub struct ModelContext {
+    pub instance_name: String,
+    /// The unpacked FMU's `resources/` folder, if the importer gave a usable location.
+    pub resource_dir: Option<PathBuf>,
+}
+
+impl ModelContext {
+    /// Reads a file from the FMU's `resources/` folder.
+    pub fn read_resource(&self, file: &str) -> std::io::Result<String> {
+        let dir = self.resource_dir.as_deref().ok_or_else(|| {
+            std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                "the importer gave no resource location",
+            )
+        })?;
+        std::fs::read_to_string(dir.join(file))
+    }
+
+    /// The resource folder, if any.
+    pub fn resource_dir(&self) -> Option<&Path> {
+        self.resource_dir.as_deref()
+    }
+}
+
+/// `<DefaultExperiment>` of the model descriptions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+/// A file shipped in the FMU's `resources/` folder.
+#[derive(Debug, Clone, Copy)]
+pub struct Resource {
+    pub file: &'static str,
+    pub contents: &'static str,
+}
+
+/// The static description of a model.
+#[derive(Debug, Clone, Copy)]
+pub struct ModelInfo {
+    /// Short name used for file names: `fmus/<name>-fmi2.fmu`, `modelDescription/<name>-fmi3.xml`.
+    pub name: &'static str,
+    /// FMI `modelIdentifier`: the name of the shared library inside the FMU.
+    pub model_identifier: &'static str,
+    /// FMI `modelName`.
+    pub model_name: &'static str,
+    pub description: &'static str,
+    /// The variables (value reference 0 is reserved for `time`, which the layer adds).
+    pub variables: &'static [Variable],
+    pub default_experiment: DefaultExperiment,
+    /// Files shipped in `resources/` (a README at least).
+    pub resources: &'static [Resource],
+    /// Plain-text paragraphs (separated by blank lines) for `documentation/index.html`.
+    pub documentation: &'static str,
+}
+
+/// One registered model: its description and a constructor.
+#[derive(Debug, Clone, Copy)]
+pub struct ModelEntry {
+    pub info: ModelInfo,
+    pub create: fn(&ModelContext) -> Result<Box<dyn Model>, String>,
+}

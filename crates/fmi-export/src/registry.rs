@@ -1,0 +1,128 @@
+//! The models this library carries, prepared once per process: their full variable list (`time`
+//! first), a value-reference index, both rendered descriptions and their tokens.
+//!
+//! The [`Catalog`] of a binary lists its models; instantiate picks the entry whose GUID /
+//! instantiation token matches. The prepared data is computed on first use and immutable after
+//! that (no global mutable state).
+
+use std::sync::OnceLock;
+
+use super::access::AccessTable;
+use super::description::{render, FmiVersion, Rendered};
+use super::model::{ModelEntry, ModelInfo};
+use super::values::Values;
+use super::variables::{check_table, Causality, TableError, ValueRef, VarType, Variable, TIME};
+
+/// One model, ready to instantiate.
+#[derive(Debug)]
+pub struct Prepared {
+    pub entry: &'static ModelEntry,
+    /// `time` followed by the model's table, in model-description order.
+    pub variables: Vec<Variable>,
+    /// Value reference → position in `variables`.
+    by_vr: Vec<Option<u16>>,
+    /// Value reference → what get and set check.
+    pub access: AccessTable,
+    pub fmi2: Rendered,
+    pub fmi3: Rendered,
+    /// Start values.
+    pub start_values: Values,
+    /// The Float64 values the model computes (outputs, calculated parameters, locals): the ones
+    /// the layer checks for finiteness after every call that computed them.
+    pub computed_f64: Vec<ValueRef>,
+}
+
+impl Prepared {
+    /// Checks the table and renders both descriptions.
+    pub fn new(entry: &'static ModelEntry) -> Result<Self, TableError> {
+        let info = &entry.info;
+        check_table(info.model_identifier, info.variables)?;
+        let mut variables = vec![TIME];
+        variables.extend_from_slice(info.variables);
+        let max_vr = variables.iter().map(|v| v.vr).max().unwrap_or(0) as usize;
+        let mut by_vr = vec![None; max_vr + 1];
+        for (i, v) in variables.iter().enumerate() {
+            by_vr[v.vr as usize] = Some(u16::try_from(i).expect("fewer than 65536 variables"));
+        }
+        Ok(Prepared {
+            entry,
+            fmi2: render(info, &variables, FmiVersion::Fmi2),
+            fmi3: render(info, &variables, FmiVersion::Fmi3),
+            start_values: Values::from_table(&variables),
+            access: AccessTable::new(&variables),
+            computed_f64: variables
+                .iter()
+                .filter(|v| {
+                    v.ty == VarType::Float64
+                        && matches!(
+                            v.causality,
+                            Causality::Output | Causality::CalculatedParameter | Causality::Local
+                        )
+                })
+                .map(|v| v.vr)
+                .collect(),
+            variables,
+            by_vr,
+        })
+    }
+
+    pub fn info(&self) -> &'static ModelInfo {
+        &self.entry.info
+    }
+
+    /// The variable with value reference `vr`, if any.
+    pub fn variable(&self, vr: ValueRef) -> Option<&Variable> {
+        let i = (*self.by_vr.get(vr as usize)?)?;
+        Some(&self.variables[i as usize])
+    }
+
+    pub fn rendered(&self, version: FmiVersion) -> &Rendered {
+        match version {
+            FmiVersion::Fmi2 => &self.fmi2,
+            FmiVersion::Fmi3 => &self.fmi3,
+        }
+    }
+}
+
+/// The models one binary carries (one per shipped FMU library, several in the tests'
+/// in-process ABI), prepared on first use and immutable after that.
+///
+/// A model crate's FMU library declares it through [`crate::export_fmu!`]; nothing in this crate
+/// names a model.
+#[derive(Debug)]
+pub struct Catalog {
+    entries: &'static [ModelEntry],
+    prepared: OnceLock<Vec<Prepared>>,
+}
+
+impl Catalog {
+    pub const fn new(entries: &'static [ModelEntry]) -> Self {
+        Catalog {
+            entries,
+            prepared: OnceLock::new(),
+        }
+    }
+
+    /// Every model of the catalog, prepared. Panics if a table is illegal — a programming error
+    /// that the test suite catches (and that the `extern "C"` boundary turns into NULL + log).
+    pub fn models(&'static self) -> &'static [Prepared] {
+        self.prepared.get_or_init(|| {
+            self.entries
+                .iter()
+                .map(|e| Prepared::new(e).unwrap_or_else(|err| panic!("{err}")))
+                .collect()
+        })
+    }
+
+    /// The model whose `version` token equals `token`.
+    pub fn find(&'static self, version: FmiVersion, token: &str) -> Option<&'static Prepared> {
+        self.models()
+            .iter()
+            .find(|p| p.rendered(version).token == token)
+    }
+
+    /// The model with short name `name` (e.g. `drive`).
+    pub fn by_name(&'static self, name: &str) -> Option<&'static Prepared> {
+        self.models().iter().find(|p| p.info().name == name)
+    }
+}

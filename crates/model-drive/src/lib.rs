@@ -1,0 +1,870 @@
+//! A position-controlled servo axis: the drive behind each actuated joint of the manipulator.
+//!
+//! **Plant** — one inertia `J` driven by the actuator effort `τ` against viscous friction `b·ω`
+//! and a smooth Coulomb friction `F_c·tanh(ω/ω_s)` (smooth, so the fixed-step integration never
+//! chatters at ω = 0; `ω_s` is the width of the stick region). An optional backlash (play of width
+//! `backlash`) sits between motor and joint: the joint is dragged along only once the gap closes.
+//!
+//! **Controller** — cascaded, sampled every internal step: position P
+//! (`ω_cmd = k_p·(r − θ_meas) + v_ff`), velocity PI with gain `K_v = J·ω_v` (so one bandwidth
+//! works for any inertia) and integral time `T_i`, effort saturation `±τ_max` and conditional
+//! integration as anti-windup (the integrator holds while saturated and pushing further).
+//! The velocity loop uses the true motor velocity (tachometer or observer assumed).
+//!
+//! **Modulo axis** — with `position_modulo = m > 0` the position error `r − θ_meas` is taken in
+//! `(−m/2, m/2]` (for the controller and the `following_error` output): a reference reported as
+//! an angle in one turn, which jumps by 2π where it wraps, is followed the short way while the
+//! position and the encoder count on continuously over turns.
+//!
+//! **Encoder** — incremental, on the motor side, homed at position 0: `count = ⌊θ_m/q⌋`,
+//! `θ_meas = count·q` with quantum `q = 2π/counts_per_rev` (rotary) or `1/counts_per_metre`
+//! (linear). This quantisation is the physical source of the paper's joint error Δθ: the joint
+//! settles where the *measured* position matches the reference, anywhere within one quantum.
+//!
+//! **Units** — one model serves rotary joints (`axis_kind = 0`: rad, rad/s, N·m, kg·m²) and the
+//! prismatic axis (`axis_kind = 1`: m, m/s, N, kg). Axis quantities are therefore declared
+//! *without* a unit attribute (documented per variable): a fixed `rad` would be wrong for the
+//! prismatic axis and make unit-checking importers (SSP tools) refuse an m → rad connection.
+//! Quantities that are the same for both kinds (s, 1/s) carry their SI unit.
+//!
+//! **Time** — the state advances on a fixed internal grid `t_0 + k·Δt` (`internal_step`),
+//! independent of the communication step. A `doStep` to `t + h` performs every grid step up to
+//! and including `t + h` (tolerance 10⁻⁶ Δt) with the inputs held at their values at `t`; the
+//! outputs are the state at the last grid point. Hence with held inputs, any sequence of
+//! communication steps yields bit-identical outputs at time points on the grid.
+
+use std::f64::consts::PI;
+
+use prrr_fmi_export::model::{DefaultExperiment, ModelContext, ModelEntry, ModelInfo, Resource};
+use prrr_fmi_export::state::{Reader, Writer};
+use prrr_fmi_export::units;
+use prrr_fmi_export::{Causality, Logger, Model, ModelError, ValueRef, Values, Variable};
+
+/// Value references of the drive's variables.
+pub mod vr {
+    use prrr_fmi_export::ValueRef;
+    pub const POSITION_REF: ValueRef = 1;
+    pub const VELOCITY_FF: ValueRef = 2;
+    pub const POSITION_MEAS: ValueRef = 10;
+    pub const POSITION: ValueRef = 11;
+    pub const VELOCITY: ValueRef = 12;
+    pub const TORQUE: ValueRef = 13;
+    pub const FOLLOWING_ERROR: ValueRef = 14;
+    pub const ENCODER_COUNT: ValueRef = 15;
+    pub const SATURATED: ValueRef = 16;
+    pub const MOTOR_POSITION: ValueRef = 17;
+    pub const AXIS_KIND: ValueRef = 20;
+    pub const INERTIA: ValueRef = 21;
+    pub const VISCOUS_FRICTION: ValueRef = 22;
+    pub const COULOMB_FRICTION: ValueRef = 23;
+    pub const COULOMB_VELOCITY: ValueRef = 24;
+    pub const BACKLASH: ValueRef = 25;
+    pub const EFFORT_LIMIT: ValueRef = 26;
+    pub const POSITION_GAIN: ValueRef = 27;
+    pub const VELOCITY_BANDWIDTH: ValueRef = 28;
+    pub const INTEGRAL_TIME: ValueRef = 29;
+    pub const COUNTS_PER_REV: ValueRef = 30;
+    pub const COUNTS_PER_METRE: ValueRef = 31;
+    pub const INTERNAL_STEP: ValueRef = 32;
+    pub const INITIAL_POSITION: ValueRef = 33;
+    pub const POSITION_MODULO: ValueRef = 34;
+    pub const ENCODER_QUANTUM: ValueRef = 40;
+}
+
+use Causality::{CalculatedParameter as Calc, Input, Output, Parameter};
+
+/// Bound of every position-like input and parameter [rad | m]: past the Int32 encoder count of
+/// the coarsest encoder (one count per turn or per metre: 2^31 · 2π ≈ 1.3·10^10), and small
+/// enough that no product of the controller overflows.
+const AXIS_RANGE: f64 = 1e10;
+
+/// Most internal steps one `doStep` performs (about 30 ms of work): a longer communication
+/// step is refused with Discard before anything changes, so the master can retry smaller.
+pub const MAX_INTERNAL_STEPS_PER_CALL: u64 = 1_000_000;
+
+/// The variable table (the drive's whole interface).
+pub const VARIABLES: &[Variable] = &[
+    Variable::float64(
+        vr::POSITION_REF,
+        "position_ref",
+        Input,
+        "Commanded position [rad | m]; |position_ref| <= 1e10, beyond any encoder's Int32 count",
+    )
+    .start(0.0)
+    .range(-AXIS_RANGE, AXIS_RANGE),
+    Variable::float64(
+        vr::VELOCITY_FF,
+        "velocity_ff",
+        Input,
+        "Velocity feed-forward [rad/s | m/s]; |velocity_ff| <= 1e10",
+    )
+    .start(0.0)
+    .range(-AXIS_RANGE, AXIS_RANGE),
+    Variable::float64(
+        vr::POSITION_MEAS,
+        "position_meas",
+        Output,
+        "Encoder position (quantised) [rad | m]",
+    ),
+    Variable::float64(
+        vr::POSITION,
+        "position",
+        Output,
+        "True joint position, after backlash [rad | m]",
+    ),
+    Variable::float64(
+        vr::VELOCITY,
+        "velocity",
+        Output,
+        "Motor velocity [rad/s | m/s]",
+    ),
+    Variable::float64(
+        vr::TORQUE,
+        "torque",
+        Output,
+        "Actuator effort applied in the last internal step [N.m | N]",
+    ),
+    Variable::float64(
+        vr::FOLLOWING_ERROR,
+        "following_error",
+        Output,
+        "position_ref - position_meas (modulo position_modulo when set) [rad | m]",
+    )
+    .depends_on(&[vr::POSITION_REF]),
+    Variable::int32(
+        vr::ENCODER_COUNT,
+        "encoder_count",
+        Output,
+        "Encoder count since homing at position 0",
+    ),
+    Variable::boolean(
+        vr::SATURATED,
+        "saturated",
+        Output,
+        "Effort limited in the last internal step",
+    ),
+    Variable::float64(
+        vr::MOTOR_POSITION,
+        "motor_position",
+        Output,
+        "True motor position, before backlash [rad | m]",
+    ),
+    Variable::int32(
+        vr::AXIS_KIND,
+        "axis_kind",
+        Parameter,
+        "0 = rotary joint (rad, N.m, kg.m2), 1 = linear axis (m, N, kg)",
+    )
+    .start_i32(0)
+    .range(0.0, 1.0),
+    Variable::float64(
+        vr::INERTIA,
+        "inertia",
+        Parameter,
+        "Moving inertia at the axis [kg.m2 | kg]",
+    )
+    .start(0.05)
+    .range(1e-9, 1e6),
+    Variable::float64(
+        vr::VISCOUS_FRICTION,
+        "viscous_friction",
+        Parameter,
+        "Viscous friction coefficient [N.m.s/rad | N.s/m]",
+    )
+    .start(0.01)
+    .range(0.0, 1e9),
+    Variable::float64(
+        vr::COULOMB_FRICTION,
+        "coulomb_friction",
+        Parameter,
+        "Coulomb friction effort [N.m | N]",
+    )
+    .start(0.2)
+    .range(0.0, 1e9),
+    Variable::float64(
+        vr::COULOMB_VELOCITY,
+        "coulomb_velocity",
+        Parameter,
+        "Velocity scale of the smooth Coulomb friction tanh(v/v_s) [rad/s | m/s]",
+    )
+    .start(0.01)
+    .range(1e-9, 1e6),
+    Variable::float64(
+        vr::BACKLASH,
+        "backlash",
+        Parameter,
+        "Backlash (total play) between motor and joint; 0 = none [rad | m]",
+    )
+    .start(0.0)
+    .range(0.0, 1e3),
+    Variable::float64(
+        vr::EFFORT_LIMIT,
+        "effort_limit",
+        Parameter,
+        "Actuator saturation |torque| <= effort_limit [N.m | N]",
+    )
+    .start(40.0)
+    .range(1e-9, 1e9),
+    Variable::float64(
+        vr::POSITION_GAIN,
+        "position_gain",
+        Parameter,
+        "Position loop gain k_p",
+    )
+    .tunable()
+    .start(30.0)
+    .range(0.0, 1e4)
+    .unit(&units::PER_S),
+    Variable::float64(
+        vr::VELOCITY_BANDWIDTH,
+        "velocity_bandwidth",
+        Parameter,
+        "Velocity loop bandwidth w_v (gain K_v = inertia * w_v)",
+    )
+    .tunable()
+    .start(500.0)
+    .range(0.0, 1e6)
+    .unit(&units::PER_S),
+    Variable::float64(
+        vr::INTEGRAL_TIME,
+        "integral_time",
+        Parameter,
+        "Velocity loop integral time T_i",
+    )
+    .tunable()
+    .start(0.01)
+    .range(1e-6, 1e6)
+    .unit(&units::S),
+    Variable::int32(
+        vr::COUNTS_PER_REV,
+        "counts_per_rev",
+        Parameter,
+        "Encoder counts per revolution (rotary axis; 3600 = 0.1 deg)",
+    )
+    .start_i32(3600)
+    .range(1.0, 2_147_483_647.0),
+    Variable::int32(
+        vr::COUNTS_PER_METRE,
+        "counts_per_metre",
+        Parameter,
+        "Encoder counts per metre (linear axis; 100000 = 10 um)",
+    )
+    .start_i32(100_000)
+    .range(1.0, 2_147_483_647.0),
+    Variable::float64(
+        vr::INTERNAL_STEP,
+        "internal_step",
+        Parameter,
+        "Fixed internal integration and control step; one doStep performs at most 1000000 internal steps (larger communication steps are discarded: retry smaller)",
+    )
+    .start(1e-4)
+    .range(1e-7, 1e-2)
+    .unit(&units::S),
+    Variable::float64(
+        vr::INITIAL_POSITION,
+        "initial_position",
+        Parameter,
+        "Motor and joint position at the start time [rad | m]; it must lie within the encoder's Int32 count range",
+    )
+    .start(0.0)
+    .range(-AXIS_RANGE, AXIS_RANGE),
+    Variable::float64(
+        vr::POSITION_MODULO,
+        "position_modulo",
+        Parameter,
+        "Modulo axis: the position error is taken in (-m/2, m/2] of this span, so a reference given as an angle in one turn (2*pi) is reached the short way across the wrap; 0 = off, else at least encoder_quantum [rad | m]",
+    )
+    .start(0.0)
+    .range(0.0, AXIS_RANGE),
+    Variable::float64(
+        vr::ENCODER_QUANTUM,
+        "encoder_quantum",
+        Calc,
+        "Position quantum of the encoder, 2*pi/counts_per_rev or 1/counts_per_metre [rad | m]",
+    ),
+];
+
+const README: &str = "prrr drive FMU\n\
+\n\
+A position-controlled servo axis (plant, cascaded P/PI controller with saturation, incremental\n\
+encoder). Parameters, inputs and outputs are listed in documentation/index.html and in\n\
+modelDescription.xml. This folder holds no data the model needs; the model reports through the\n\
+log category logEvents whether it could read this file, which checks the resource location.\n";
+
+/// The registry entry.
+pub const ENTRY: ModelEntry = ModelEntry {
+    info: ModelInfo {
+        name: "drive",
+        model_identifier: "prrr_drive",
+        model_name: "prrr drive: position-controlled servo axis",
+        description: "Servo axis for a joint of the redundant 3(P)RRR manipulator: inertia with viscous and Coulomb friction, optional backlash, cascaded P/PI controller with saturation, quantising incremental encoder",
+        variables: VARIABLES,
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 2.0,
+            step_size: 1e-3,
+        },
+        resources: &[Resource {
+            file: "README.txt",
+            contents: README,
+        }],
+        documentation: "A position-controlled servo axis. Connect a joint setpoint of the manipulator (theta1..3 in rad with axis_kind = 0, or delta in m with axis_kind = 1) to position_ref, its rate (theta1_dot.., delta_dot) to velocity_ff, and position_meas back to the manipulator's measured-joint input. The manipulator reports each theta in (-pi, pi]: give rotary joints position_modulo = 2*pi so that a setpoint crossing the wrap is followed the short way.\n\nThe state advances on a fixed internal grid (internal_step, default 0.1 ms) independent of the communication step: with inputs held, results at grid points do not depend on the communication step sizes. One doStep performs at most 1000000 internal steps (100 s at the default internal_step); a longer communication step returns Discard with a message, before anything changes, so that the master can retry with a smaller step.\n\nAxis quantities carry no unit attribute because one model serves rad (rotary) and m (linear); their descriptions name both. Suggested parameters for the prismatic axis: inertia 2 kg, viscous_friction 20 N.s/m, coulomb_friction 5 N, effort_limit 500 N.",
+    },
+    create,
+};
+
+fn create(ctx: &ModelContext) -> Result<Box<dyn Model>, String> {
+    Ok(Box::new(Drive {
+        readme_found: ctx.read_resource("README.txt").is_ok(),
+        ..Drive::default()
+    }))
+}
+
+/// The parameters as the internal step uses them: read and checked at initialization, and again
+/// only when a tunable one changed or a state was restored.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Params {
+    inertia: f64,
+    viscous: f64,
+    coulomb: f64,
+    coulomb_velocity: f64,
+    backlash: f64,
+    limit: f64,
+    kp: f64,
+    kv: f64,
+    ti: f64,
+    dt: f64,
+    quantum: f64,
+    modulo: f64,
+    /// 1/inertia, 1/T_i, 1/coulomb_velocity, 1/dt and 1/quantum: the step multiplies.
+    inv_inertia: f64,
+    inv_quantum: f64,
+    inv_dt: f64,
+    inv_ti: f64,
+    inv_coulomb_velocity: f64,
+}
+
+/// The tunable parameters' bits: what can change between steps.
+type TunableKey = [u64; 3];
+
+fn tunable_key(v: &Values) -> TunableKey {
+    [
+        v.f64(vr::POSITION_GAIN).to_bits(),
+        v.f64(vr::VELOCITY_BANDWIDTH).to_bits(),
+        v.f64(vr::INTEGRAL_TIME).to_bits(),
+    ]
+}
+
+impl Params {
+    fn read(v: &Values) -> Self {
+        let inertia = v.f64(vr::INERTIA);
+        Params {
+            inertia,
+            viscous: v.f64(vr::VISCOUS_FRICTION),
+            coulomb: v.f64(vr::COULOMB_FRICTION),
+            coulomb_velocity: v.f64(vr::COULOMB_VELOCITY),
+            backlash: v.f64(vr::BACKLASH),
+            limit: v.f64(vr::EFFORT_LIMIT),
+            kp: v.f64(vr::POSITION_GAIN),
+            kv: inertia * v.f64(vr::VELOCITY_BANDWIDTH),
+            ti: v.f64(vr::INTEGRAL_TIME),
+            dt: v.f64(vr::INTERNAL_STEP),
+            quantum: quantum(v),
+            inv_quantum: 1.0 / quantum(v),
+            modulo: v.f64(vr::POSITION_MODULO),
+            inv_inertia: 1.0 / inertia,
+            inv_dt: 1.0 / v.f64(vr::INTERNAL_STEP),
+            inv_ti: 1.0 / v.f64(vr::INTEGRAL_TIME),
+            inv_coulomb_velocity: 1.0 / v.f64(vr::COULOMB_VELOCITY),
+        }
+    }
+
+    /// The explicit fixed-step scheme is stable and chatter-free only if the friction slope and
+    /// the control gains are resolved by the internal step.
+    fn check(&self) -> Result<(), ModelError> {
+        let friction_slope =
+            self.dt * (self.viscous + self.coulomb / self.coulomb_velocity) / self.inertia;
+        if friction_slope > 0.5 {
+            return Err(ModelError::error(format!(
+                "internal_step * (viscous_friction + coulomb_friction / coulomb_velocity) / inertia \
+                 = {friction_slope:.3} > 0.5: the friction is too stiff for the internal step; \
+                 decrease internal_step or increase coulomb_velocity"
+            )));
+        }
+        let loop_gain = self.dt * self.kv / self.inertia;
+        if loop_gain > 0.5 {
+            return Err(ModelError::error(format!(
+                "internal_step * velocity_bandwidth = {loop_gain:.3} > 0.5: the velocity loop is \
+                 not resolved by the internal step; decrease one of them"
+            )));
+        }
+        let position_gain = self.dt * self.kp;
+        if position_gain > 0.1 {
+            return Err(ModelError::error(format!(
+                "internal_step * position_gain = {position_gain:.3} > 0.1: decrease one of them"
+            )));
+        }
+        if self.modulo != 0.0 && self.modulo < self.quantum {
+            return Err(ModelError::error(format!(
+                "position_modulo = {:e} is neither 0 (off) nor at least one encoder quantum \
+                 ({:e}): a modulo axis spans at least one count",
+                self.modulo, self.quantum
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// `error` in `(−modulo/2, modulo/2]`, or unchanged when `modulo` is 0.
+#[inline]
+fn position_error(error: f64, modulo: f64) -> f64 {
+    if modulo > 0.0 && !(-0.5 * modulo < error && error <= 0.5 * modulo) {
+        error - modulo * (error / modulo - 0.5).ceil()
+    } else {
+        error
+    }
+}
+
+/// tanh(x) from one `exp` instead of libm's `tanh` (twice as fast here): (1 − e)/(1 + e) with
+/// e = exp(−2|x|), the sign of x restored. Its absolute error is below 2.3·10⁻¹⁶ (one unit in
+/// the last place of 1), which is what the friction effort F_c·tanh needs.
+///
+/// From |x| = [`TANH_SATURATION`] on, e < 2⁻⁵⁴ vanishes against 1 and the formula gives ±1
+/// exactly, so the `exp` is skipped there: the friction of a moving axis costs no call.
+#[inline]
+fn tanh(x: f64) -> f64 {
+    if x.abs() >= TANH_SATURATION {
+        return 1.0f64.copysign(x);
+    }
+    let e = (-2.0 * x.abs()).exp();
+    ((1.0 - e) / (1.0 + e)).copysign(x)
+}
+
+/// Where the formula of [`tanh`] reaches ±1 exactly (e^(−38) ≈ 3.1·10⁻¹⁷ < 2⁻⁵⁴).
+const TANH_SATURATION: f64 = 19.0;
+
+/// ⌊x⌋ by a round trip through `i64` where x is small enough (every encoder count is),
+/// else libm's. x86-64 without SSE4.1 has no rounding instruction, so `f64::floor` is a call;
+/// this is two conversions and a compare, exact for |x| < 2⁶², NaN and ±∞ pass through.
+#[inline]
+fn floor(x: f64) -> f64 {
+    const LIMIT: f64 = 4_611_686_018_427_387_904.0; // 2^62
+    if x.abs() < LIMIT {
+        let t = x as i64 as f64;
+        // The sign of x keeps ⌊−0⌋ = −0 (every other result already has it).
+        (if t > x { t - 1.0 } else { t }).copysign(x)
+    } else {
+        x.floor()
+    }
+}
+
+/// The encoder count at `position`: the largest integer c with c·q ≤ position (the product as
+/// computed, so that position_meas = count·quantum never exceeds the position). Found from
+/// position·(1/q), no division, and moved by one where that product rounded across a count.
+#[inline]
+fn count_of(position: f64, q: f64, inv_q: f64) -> f64 {
+    let c = floor(position * inv_q);
+    if c * q > position {
+        c - 1.0
+    } else if (c + 1.0) * q <= position {
+        c + 1.0
+    } else {
+        c
+    }
+}
+
+/// [`count_of`] for a position that moved from where `count` was right: the axis moves less
+/// than a count per internal step at any sensible speed, so the count is stepped by one at most
+/// with two multiplications and no rounding; a larger move falls back on [`count_of`].
+#[inline]
+fn recount(count: f64, position: f64, q: f64, inv_q: f64) -> f64 {
+    if (count + 1.0) * q <= position {
+        if (count + 2.0) * q <= position {
+            return count_of(position, q, inv_q);
+        }
+        count + 1.0
+    } else if count * q > position {
+        if (count - 1.0) * q > position {
+            return count_of(position, q, inv_q);
+        }
+        count - 1.0
+    } else {
+        count
+    }
+}
+
+fn quantum(v: &Values) -> f64 {
+    if v.i32(vr::AXIS_KIND) == 0 {
+        2.0 * PI / f64::from(v.i32(vr::COUNTS_PER_REV))
+    } else {
+        1.0 / f64::from(v.i32(vr::COUNTS_PER_METRE))
+    }
+}
+
+/// The drive's internal state (everything not in the value store).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Drive {
+    motor_position: f64,
+    velocity: f64,
+    joint_position: f64,
+    integral: f64,
+    effort: f64,
+    saturated: bool,
+    /// Internal steps done since the start time (the grid index).
+    steps: u64,
+    /// The encoder count at `motor_position` ([`count_of`]), kept with it while `params` is
+    /// known: stepped along the motion by [`recount`], read by the next internal step and the
+    /// outputs.
+    count: f64,
+    start_time: f64,
+    readme_found: bool,
+    /// The checked parameters and the tunable values they were made with (`None` after a
+    /// restore, whose values may differ).
+    params: Option<(Params, TunableKey)>,
+}
+
+/// Version of the drive's state bytes.
+const STATE_VERSION: u8 = 1;
+
+/// Whether an encoder count fits the Int32 output `encoder_count` (false for NaN).
+fn in_count_range(count: f64) -> bool {
+    (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&count)
+}
+
+impl Drive {
+    fn encoder_count(&self, q: f64, inv_q: f64) -> f64 {
+        count_of(self.motor_position, q, inv_q)
+    }
+
+    /// After a step: every state value finite and the encoder count inside Int32, or an Error
+    /// naming the first that is not.
+    fn check_state(&self) -> Result<(), ModelError> {
+        let state = [
+            ("motor_position", self.motor_position),
+            ("velocity", self.velocity),
+            ("position", self.joint_position),
+            ("velocity loop integral", self.integral),
+            ("torque", self.effort),
+        ];
+        if let Some((name, x)) = state.into_iter().find(|(_, x)| !x.is_finite()) {
+            return Err(ModelError::error(format!(
+                "the drive's {name} became {x}: the simulation diverged for these inputs and \
+                 parameters (inertia, friction, gains, effort_limit, internal_step)"
+            )));
+        }
+        if !in_count_range(self.count) {
+            return Err(ModelError::error(format!(
+                "encoder_count {:e} at motor_position = {:e} left the Int32 range of the encoder",
+                self.count, self.motor_position
+            )));
+        }
+        Ok(())
+    }
+
+    /// One internal step with inputs `r` (position) and `vff` (velocity feed-forward).
+    #[inline]
+    fn internal_step(&mut self, p: &Params, r: f64, vff: f64) {
+        let measured = self.count * p.quantum;
+        let velocity_cmd = p.kp * position_error(r - measured, p.modulo) + vff;
+        let velocity_error = velocity_cmd - self.velocity;
+        let demand = p.kv * (velocity_error + self.integral * p.inv_ti);
+        self.saturated = demand.abs() > p.limit;
+        self.effort = demand.clamp(-p.limit, p.limit);
+        // Conditional integration: hold the integrator while saturated and pushing further.
+        if !self.saturated || velocity_error * demand < 0.0 {
+            self.integral += velocity_error * p.dt;
+        }
+        let friction =
+            p.viscous * self.velocity + p.coulomb * tanh(self.velocity * p.inv_coulomb_velocity);
+        // Semi-implicit (symplectic) Euler: velocity first, then position with the new velocity.
+        self.velocity += p.dt * (self.effort - friction) * p.inv_inertia;
+        self.motor_position += p.dt * self.velocity;
+        self.count = recount(self.count, self.motor_position, p.quantum, p.inv_quantum);
+        let half_gap = 0.5 * p.backlash;
+        let slack = self.motor_position - self.joint_position;
+        if slack > half_gap {
+            self.joint_position = self.motor_position - half_gap;
+        } else if slack < -half_gap {
+            self.joint_position = self.motor_position + half_gap;
+        }
+    }
+
+    /// The parameters for the next step, read and checked again if a tunable one changed.
+    fn params(&mut self, v: &Values) -> Result<Params, ModelError> {
+        let key = tunable_key(v);
+        match self.params {
+            Some((p, k)) if k == key => Ok(p),
+            _ => {
+                let p = Params::read(v);
+                p.check()?;
+                self.params = Some((p, key));
+                self.count = self.encoder_count(p.quantum, p.inv_quantum);
+                Ok(p)
+            }
+        }
+    }
+
+    fn write_outputs(&self, v: &mut Values) {
+        let (q, count) = match self.params {
+            Some((p, _)) => (p.quantum, self.count),
+            // Restored, not stepped yet: no cached count.
+            None => {
+                let q = quantum(v);
+                (q, self.encoder_count(q, 1.0 / q))
+            }
+        };
+        let measured = count * q;
+        v.set_f64(vr::ENCODER_QUANTUM, q);
+        v.set_f64(vr::POSITION_MEAS, measured);
+        v.set_f64(vr::POSITION, self.joint_position);
+        v.set_f64(vr::MOTOR_POSITION, self.motor_position);
+        v.set_f64(vr::VELOCITY, self.velocity);
+        v.set_f64(vr::TORQUE, self.effort);
+        v.set_f64(
+            vr::FOLLOWING_ERROR,
+            position_error(
+                v.f64(vr::POSITION_REF) - measured,
+                v.f64(vr::POSITION_MODULO),
+            ),
+        );
+        v.set_i32(
+            vr::ENCODER_COUNT,
+            count.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32,
+        );
+        v.set_bool(vr::SATURATED, self.saturated);
+    }
+}
+
+impl Model for Drive {
+    fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), ModelError> {
+        let p = Params::read(v);
+        p.check()?;
+        let x0 = v.f64(vr::INITIAL_POSITION);
+        *self = Drive {
+            motor_position: x0,
+            joint_position: x0,
+            start_time: v.time(),
+            readme_found: self.readme_found,
+            params: Some((p, tunable_key(v))),
+            ..Drive::default()
+        };
+        self.count = self.encoder_count(p.quantum, p.inv_quantum);
+        if !in_count_range(self.count) {
+            return Err(ModelError::error(format!(
+                "initial_position = {x0:e} is beyond the encoder: its count {:e} does not fit \
+                 encoder_count (Int32); with encoder_quantum = {:e} the axis spans \
+                 ±{:e}",
+                self.count,
+                p.quantum,
+                f64::from(i32::MAX) * p.quantum
+            )));
+        }
+        if !self.readme_found {
+            log.event("resources/README.txt not readable (no or unusable resource location)");
+        }
+        self.write_outputs(v);
+        Ok(())
+    }
+
+    fn evaluate(&mut self, v: &mut Values) {
+        self.write_outputs(v);
+    }
+
+    fn step(&mut self, v: &mut Values, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
+        let p = self.params(v)?;
+        let (r, vff) = (v.f64(vr::POSITION_REF), v.f64(vr::VELOCITY_FF));
+        let target = floor((t + h - self.start_time) * p.inv_dt + 1e-6);
+        // Saturating: a target beyond u64 (h of 1e300 s) is u64::MAX.
+        let target = if target > 0.0 { target as u64 } else { 0 };
+        let needed = target.saturating_sub(self.steps);
+        if needed > MAX_INTERNAL_STEPS_PER_CALL {
+            return Err(ModelError::retry(format!(
+                "a communication step of {h:e} s needs {needed} internal steps of internal_step \
+                 = {:e} s, more than the {MAX_INTERNAL_STEPS_PER_CALL} one doStep performs; \
+                 nothing was computed: retry with a step of at most {:e} s",
+                p.dt,
+                MAX_INTERNAL_STEPS_PER_CALL as f64 * p.dt
+            )));
+        }
+        while self.steps < target {
+            self.internal_step(&p, r, vff);
+            self.steps += 1;
+        }
+        self.check_state()?;
+        self.write_outputs(v);
+        Ok(())
+    }
+
+    fn partial_derivative(&self, _v: &Values, unknown: ValueRef, known: ValueRef) -> Option<f64> {
+        let is_input = matches!(known, vr::POSITION_REF | vr::VELOCITY_FF);
+        let continuous_output = matches!(
+            unknown,
+            vr::POSITION_MEAS
+                | vr::POSITION
+                | vr::MOTOR_POSITION
+                | vr::VELOCITY
+                | vr::TORQUE
+                | vr::FOLLOWING_ERROR
+        );
+        if !(is_input && continuous_output) {
+            return None;
+        }
+        // Outputs are functions of the state only, except the following error, which is
+        // position_ref minus a state function.
+        Some(
+            if unknown == vr::FOLLOWING_ERROR && known == vr::POSITION_REF {
+                1.0
+            } else {
+                0.0
+            },
+        )
+    }
+
+    fn save_state(&self, w: &mut Writer) {
+        w.u8(STATE_VERSION);
+        w.f64(self.motor_position);
+        w.f64(self.velocity);
+        w.f64(self.joint_position);
+        w.f64(self.integral);
+        w.f64(self.effort);
+        w.bool(self.saturated);
+        w.u64(self.steps);
+        w.f64(self.start_time);
+    }
+
+    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), String> {
+        let version = r.u8()?;
+        if version != STATE_VERSION {
+            return Err(format!(
+                "drive state version {version}, expected {STATE_VERSION}"
+            ));
+        }
+        self.motor_position = r.f64()?;
+        self.velocity = r.f64()?;
+        self.joint_position = r.f64()?;
+        self.integral = r.f64()?;
+        self.effort = r.f64()?;
+        self.saturated = r.bool()?;
+        self.steps = r.u64()?;
+        self.start_time = r.f64()?;
+        self.params = None;
+        let fields = [
+            self.motor_position,
+            self.velocity,
+            self.joint_position,
+            self.integral,
+            self.effort,
+            self.start_time,
+        ];
+        if fields.iter().any(|x| !x.is_finite()) {
+            return Err("drive state holds a non-finite value".into());
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floor_equals_libm_bit_for_bit() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            -1.0 - f64::EPSILON,
+            1.0 - f64::EPSILON / 2.0,
+            4.5e15,
+            -4.5e15 - 0.5,
+            9.2e18,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ];
+        let mut x = 0.123_f64;
+        for _ in 0..100_000 {
+            x = (x * 3.7 + 0.31).fract();
+            values.push((x - 0.5) * 1e7);
+            values.push((x - 0.5) * 3.0);
+        }
+        for v in values {
+            assert_eq!(floor(v).to_bits(), v.floor().to_bits(), "floor({v:e})");
+        }
+        assert!(floor(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn count_is_the_largest_whole_number_of_quanta_not_past_the_position() {
+        let mut x = 0.377_f64;
+        for q in [
+            std::f64::consts::TAU / 3600.0,
+            std::f64::consts::TAU / 131_072.0,
+            1e-6,
+            std::f64::consts::PI / 180.0,
+        ] {
+            let inv_q = 1.0 / q;
+            let mut positions: Vec<f64> = (-2000..2000).map(|k| f64::from(k) * q).collect();
+            positions.extend(
+                positions
+                    .clone()
+                    .iter()
+                    .flat_map(|p| [p.next_up(), p.next_down()]),
+            );
+            for _ in 0..100_000 {
+                x = (x * 3.7 + 0.31).fract();
+                positions.push((x - 0.5) * 20.0);
+            }
+            for p in positions {
+                let c = count_of(p, q, inv_q);
+                assert_eq!(c, c.round(), "whole count at {p:e}");
+                assert!(
+                    c * q <= p && (c + 1.0) * q > p,
+                    "count {c} at {p:e}, q {q:e}"
+                );
+            }
+        }
+        assert!(count_of(f64::NAN, 1e-3, 1e3).is_nan());
+        // Stepping the count along a motion gives the same counts, whatever the move per step.
+        let q = std::f64::consts::TAU / 3600.0;
+        for step in [1e-7, 3e-4, q, 2.5 * q, 40.0 * q] {
+            let (mut position, mut count) = (-0.3, count_of(-0.3, q, 1.0 / q));
+            for k in 0..20_000 {
+                position += if k % 7000 < 3500 { step } else { -step };
+                count = recount(count, position, q, 1.0 / q);
+                assert_eq!(count, count_of(position, q, 1.0 / q), "at {position:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn tanh_is_within_one_unit_of_libm() {
+        for k in -400_000..=400_000 {
+            let x = f64::from(k) * 1e-4;
+            assert!((tanh(x) - x.tanh()).abs() <= 2.3e-16, "tanh({x})");
+        }
+        assert_eq!(tanh(-0.0).to_bits(), (-0.0f64).to_bits());
+        assert_eq!(tanh(1e300), 1.0);
+        // The shortcut from TANH_SATURATION on gives what the formula gives.
+        let formula = |x: f64| {
+            let e = (-2.0 * x.abs()).exp();
+            ((1.0 - e) / (1.0 + e)).copysign(x)
+        };
+        for x in [19.0, 19.5, 40.0, 1e10, -19.0, -25.0] {
+            assert_eq!(tanh(x).to_bits(), formula(x).to_bits(), "tanh({x})");
+        }
+        let below = TANH_SATURATION.next_down();
+        assert_eq!(tanh(below).to_bits(), formula(below).to_bits());
+        assert_eq!(
+            formula(below),
+            1.0,
+            "the formula is saturated before the shortcut"
+        );
+        assert!(tanh(f64::NAN).is_nan());
+    }
+}

@@ -1,0 +1,1207 @@
+//! The manipulator as a [`Model`]: trajectory mode and follow mode, outputs from the kinematics.
+
+use nalgebra::{Matrix3x4, Vector3};
+
+use prrr_fmi_export::state::{Reader, Writer};
+use prrr_fmi_export::{Logger, Model, ModelError, ValueRef, Values};
+use prrr_kinematics::{
+    forward_kinematics, forward_kinematics_near, linear_bound, nonlinear_worst_case, Evaluation,
+    ForwardError, ForwardSolution, Indices, InverseSolution, Jacobian, Point, Pose, PoseEvaluator,
+};
+use prrr_planning::optimiser::{
+    optimise_pattern, optimise_segment, OptimiserSettings, PreparedSegment,
+};
+use prrr_planning::trajectory::{Sampling, Trajectory};
+
+use super::config::{Config, DeltaSource, OperatingMode};
+use super::motion::TrapezoidalMove;
+use super::timeline::{MotionLimits, Timeline};
+use super::variables::{vr, MAX_CORNERS, VARIABLES};
+
+/// Version of the manipulator's state bytes.
+const STATE_VERSION: u8 = 3;
+
+/// A δ switch in progress (follow mode): a trapezoidal move from `from` to `to` starting at `start`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Switch {
+    start: f64,
+    from: f64,
+    to: f64,
+}
+
+impl Switch {
+    /// δ, δ̇ and whether the switch is still running at time `t`.
+    fn at(&self, t: f64, limits: &MotionLimits) -> (f64, f64, bool) {
+        let m = TrapezoidalMove::new(
+            self.to - self.from,
+            limits.delta_speed,
+            limits.delta_acceleration,
+        );
+        let (d, rate) = m.at(t - self.start);
+        let sign = if self.to >= self.from { 1.0 } else { -1.0 };
+        (
+            self.from + sign * d,
+            sign * rate,
+            t - self.start < m.duration(),
+        )
+    }
+}
+
+/// The outputs that are held when the desired pose is unreachable.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Held {
+    /// The commanded pose of this configuration and its Jacobian J (eq 10): where the forward
+    /// kinematics of the measured joints starts.
+    pose: Pose,
+    j: Matrix3x4<f64>,
+    theta: [f64; 3],
+    psi: [f64; 3],
+    delta: f64,
+    det_a: f64,
+    kappa: f64,
+    eta: f64,
+    gamma: f64,
+    err: [f64; 4],
+    /// (Δxy, Δφ) of the nonlinear worst case, once computed.
+    nonlinear: [f64; 2],
+    /// The configuration whose nonlinear worst case is still to be computed: it costs 16 forward
+    /// kinematics, so it is computed only when `nl_err_*` is read or the state is saved
+    /// ([`Model::complete_outputs`]).
+    nonlinear_pending: Option<InverseSolution>,
+    /// J′ whose indices κ, η, γ are still to be computed (on demand like the nonlinear worst
+    /// case: a closed loop reads the setpoints every step, the indices rarely).
+    indices_pending: Option<Matrix3x4<f64>>,
+    singular: bool,
+}
+
+impl Held {
+    /// (κ, η, γ), computed now if they are pending.
+    fn indices_now(&self) -> [f64; 3] {
+        match &self.indices_pending {
+            Some(homogenised) => {
+                let i = Indices::of(homogenised);
+                [i.kappa, i.eta, i.gain]
+            }
+            None => [self.kappa, self.eta, self.gamma],
+        }
+    }
+
+    /// Computes whatever of the on-demand outputs `wanted` names is pending and writes it.
+    fn complete(&mut self, c: &Config, v: &mut Values, wanted: impl Fn(&[ValueRef]) -> bool) {
+        if self.indices_pending.is_some() && wanted(&[vr::KAPPA, vr::ETA, vr::GAMMA]) {
+            [self.kappa, self.eta, self.gamma] = self.indices_now();
+            self.indices_pending = None;
+            v.set_f64(vr::KAPPA, unbounded_as_max(self.kappa));
+            v.set_f64(vr::ETA, self.eta);
+            v.set_f64(vr::GAMMA, unbounded_as_max(self.gamma));
+        }
+        if self.nonlinear_pending.is_some() && wanted(&[vr::NL_ERR_XY, vr::NL_ERR_PHI]) {
+            self.nonlinear = self.nonlinear_now(c);
+            self.nonlinear_pending = None;
+            v.set_f64(vr::NL_ERR_XY, unbounded_as_max(self.nonlinear[0]));
+            v.set_f64(vr::NL_ERR_PHI, unbounded_as_max(self.nonlinear[1]));
+        }
+    }
+
+    /// The nonlinear worst case, computed now if it is pending.
+    fn nonlinear_now(&self, c: &Config) -> [f64; 2] {
+        match &self.nonlinear_pending {
+            Some(ik) => match nonlinear_worst_case(&c.geometry, ik, &c.errors) {
+                Ok(n) => [n.xy, n.phi],
+                Err(_) => [f64::INFINITY; 2],
+            },
+            None => self.nonlinear,
+        }
+    }
+}
+
+/// Valid parameters and what they make of the model: the configuration it steps with.
+#[derive(Debug, Clone)]
+struct Ready {
+    config: Config,
+    schedule: Schedule,
+}
+
+#[derive(Debug, Clone)]
+enum Schedule {
+    /// Trajectory mode: the built-in trajectory with its switching pattern.
+    Timeline(Timeline),
+    /// Follow mode: the pose comes from the inputs.
+    Follow,
+}
+
+/// The commanded configuration at one instant.
+#[derive(Debug, Clone, Copy)]
+struct Command {
+    pose: Pose,
+    /// (ẋ, ẏ, φ̇) of the desired pose.
+    velocity: [f64; 3],
+    delta: f64,
+    delta_rate: f64,
+    segment: i32,
+    switching: bool,
+}
+
+/// Follow mode's state between steps.
+#[derive(Debug, Clone, Default)]
+struct Follow {
+    /// δ when no switch is running (last valid `delta_cmd`, or the last switch's target).
+    delta: f64,
+    switch: Option<Switch>,
+    last_request: i32,
+    switches_done: i32,
+    /// (time, [x, y, φ, δ]) commanded at the end of the last step, and the rate over that step.
+    previous_reference: Option<(f64, [f64; 4])>,
+    reference_rate: [f64; 4],
+    delta_warned: bool,
+}
+
+impl Follow {
+    /// The desired pose from the inputs and δ from the configured source, at time `t`.
+    fn command(&mut self, c: &Config, v: &Values, t: f64, log: Option<&Logger>) -> Command {
+        let pose = Pose::new(v.f64(vr::X_REF), v.f64(vr::Y_REF), v.f64(vr::PHI_REF));
+        let (delta, switch_rate, switching) = match c.delta_source {
+            DeltaSource::Hold => (c.delta_hold, 0.0, false),
+            DeltaSource::Input => {
+                let cmd = v.f64(vr::DELTA_CMD);
+                let (lo, hi) = c.geometry.delta_range();
+                if (lo..=hi).contains(&cmd) {
+                    self.delta_warned = false;
+                    self.delta = cmd;
+                } else if !self.delta_warned {
+                    if let Some(log) = log {
+                        log.warning(&format!(
+                            "delta_cmd = {cmd} m is outside [delta_min, delta_max] = [{lo}, {hi}] m; holding delta = {} m",
+                            self.delta
+                        ));
+                        self.delta_warned = true;
+                    }
+                }
+                (self.delta, 0.0, false)
+            }
+            DeltaSource::Switched => match self.switch {
+                Some(s) => s.at(t, &c.limits),
+                None => (self.delta, 0.0, false),
+            },
+        };
+        // Rates of the commanded configuration over the last communication step (backward
+        // difference); a switch's δ rate is known exactly.
+        let reference = [pose.x, pose.y, pose.phi, delta];
+        let rate: [f64; 4] = match self.previous_reference {
+            Some((t0, r0)) if t > t0 => std::array::from_fn(|k| (reference[k] - r0[k]) / (t - t0)),
+            _ => self.reference_rate,
+        };
+        Command {
+            pose,
+            velocity: [rate[0], rate[1], rate[2]],
+            delta,
+            delta_rate: if c.delta_source == DeltaSource::Switched {
+                switch_rate
+            } else {
+                rate[3]
+            },
+            segment: self.switches_done,
+            switching,
+        }
+    }
+
+    /// Starts a δ switch when `switch_request` was incremented (delta_source = 2): optimises δ for
+    /// the segment from the current pose to (target_x, target_y). Returns whether it optimised.
+    fn handle_switch_request(&mut self, c: &Config, v: &Values, t: f64, log: &Logger) -> bool {
+        let request = v.i32(vr::SWITCH_REQUEST);
+        if request == self.last_request {
+            return false;
+        }
+        self.last_request = request;
+        // Settle a switch still in progress at its current value.
+        if let Some(s) = self.switch.take() {
+            self.delta = s.at(t, &c.limits).0;
+        }
+        let from = Point::new(v.f64(vr::X_REF), v.f64(vr::Y_REF));
+        let to = Point::new(v.f64(vr::TARGET_X), v.f64(vr::TARGET_Y));
+        let phi = v.f64(vr::PHI_REF);
+        let target = match c.criterion {
+            None => Some(0.0),
+            Some(criterion) => {
+                let settings = OptimiserSettings {
+                    criterion,
+                    mode: c.mode,
+                    ..OptimiserSettings::default()
+                };
+                let samples = if (to - from).norm() > 0.0 {
+                    Trajectory::polyline("request", vec![from, to], phi)
+                        .and_then(|t| t.samples(Sampling::Count(c.samples_per_side)))
+                        .map(|mut s| s.swap_remove(0))
+                        .unwrap_or_default()
+                } else {
+                    vec![Pose::new(from.x, from.y, phi)]
+                };
+                PreparedSegment::new(&c.geometry, &samples, c.mode)
+                    .ok()
+                    .and_then(|seg| optimise_segment(&c.geometry, &seg, &settings).best)
+                    .map(|(d, _)| d)
+            }
+        };
+        match target {
+            Some(to_delta) => {
+                self.switches_done += 1;
+                log.event(&format!("switch {request}: delta {} -> {to_delta} m", self.delta));
+                self.switch = Some(Switch {
+                    start: t,
+                    from: self.delta,
+                    to: to_delta,
+                });
+            }
+            None => log.warning(&format!(
+                "switch_request {request}: no feasible delta for the segment ({}, {}) -> ({}, {}); delta kept at {} m",
+                from.x, from.y, to.x, to.y, self.delta
+            )),
+        }
+        c.criterion.is_some()
+    }
+}
+
+/// The outputs computed from the measured joints.
+const ACTUAL: [ValueRef; 7] = [
+    vr::X_ACT,
+    vr::Y_ACT,
+    vr::PHI_ACT,
+    vr::DEV_X,
+    vr::DEV_Y,
+    vr::DEV_PHI,
+    vr::DEV_XY,
+];
+
+/// The actual pose from the measured joints (use_measured). It costs a forward kinematics, so
+/// it is computed only when one of [`ACTUAL`] is read or the state is saved
+/// ([`Model::complete_outputs`]), from the inputs current then. Its Newton starts from the
+/// commanded configuration ([`forward_kinematics_near`]), never from an earlier result, so the
+/// bits read do not depend on when or how often the outputs were read.
+#[derive(Debug, Clone, Copy, Default)]
+struct Measured {
+    /// The outputs of [`ACTUAL`] are still to be computed.
+    pending: bool,
+    /// The last actual pose found: held while forward kinematics fails.
+    pose: Option<Pose>,
+    warned: bool,
+}
+
+impl Measured {
+    /// Forward kinematics of `theta*_meas, delta_meas` near the commanded configuration `held`,
+    /// else from the desired pose, in the assembly mode of `held` (the same joints also close
+    /// the loops in other assembly modes, which are not the robot's); writes the actual pose
+    /// and the deviation from the desired pose.
+    fn complete(&mut self, v: &mut Values, c: &Config, held: Option<&Held>, log: &Logger) {
+        self.pending = false;
+        let desired = Pose::new(v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI));
+        let theta = vr::THETA_MEAS.map(|r| v.f64(r));
+        let delta = v.f64(vr::DELTA_MEAS);
+        let assembly = held.map(|h| h.det_a).filter(|d| *d != 0.0).map(f64::signum);
+        // The same orientation as the desired one up to whole turns, so that dev_phi is the
+        // angular deviation.
+        let near_desired = |pose: Pose| {
+            let turns = ((pose.phi - desired.phi) / std::f64::consts::TAU).round();
+            Pose::new(pose.x, pose.y, pose.phi - turns * std::f64::consts::TAU)
+        };
+        let accept = |fk: Result<ForwardSolution, ForwardError>| -> Result<Pose, String> {
+            let fk = fk.map_err(|e| e.to_string())?;
+            if assembly.is_some_and(|sign| fk.det_a * sign <= 0.0) {
+                return Err(
+                    "the solution is in another assembly mode than the desired pose".into(),
+                );
+            }
+            Ok(near_desired(fk.pose))
+        };
+        let from_desired = || accept(forward_kinematics(&c.geometry, theta, delta, &desired));
+        let solution = match held {
+            Some(h) => {
+                let joints = [h.theta[0], h.theta[1], h.theta[2], h.delta];
+                let near =
+                    forward_kinematics_near(&c.geometry, theta, delta, &h.pose, joints, &h.j);
+                // Far from the commanded joints (drives starting elsewhere) the desired pose
+                // may be the better start.
+                accept(near).or_else(|e| from_desired().map_err(|_| e))
+            }
+            None => from_desired(),
+        };
+        let actual = match solution {
+            Ok(pose) => {
+                self.warned = false;
+                self.pose = Some(pose);
+                pose
+            }
+            Err(e) => {
+                if !self.warned {
+                    log.warning(&format!(
+                        "forward kinematics of the measured joints ({theta:?}, delta {delta}): {e}; holding the last actual pose"
+                    ));
+                    self.warned = true;
+                }
+                self.pose.unwrap_or(desired)
+            }
+        };
+        let dev = [
+            actual.x - desired.x,
+            actual.y - desired.y,
+            actual.phi - desired.phi,
+        ];
+        v.set_f64(vr::X_ACT, actual.x);
+        v.set_f64(vr::Y_ACT, actual.y);
+        v.set_f64(vr::PHI_ACT, actual.phi);
+        v.set_f64(vr::DEV_X, dev[0]);
+        v.set_f64(vr::DEV_Y, dev[1]);
+        v.set_f64(vr::DEV_PHI, dev[2]);
+        v.set_f64(vr::DEV_XY, dev[0].hypot(dev[1]));
+    }
+}
+
+/// The manipulator model's state.
+///
+/// `ready` holds the configuration the model steps with; it exists only once parameters are
+/// valid and (trajectory mode) the pattern is planned, so no output is ever computed from a
+/// half-made configuration. The pattern is saved with the state, so that a restored instance
+/// rebuilds its schedule from the restored parameters without re-optimising.
+#[derive(Debug, Clone, Default)]
+pub struct Manipulator {
+    /// None until initialization succeeds; after a restore, until the next step or evaluation
+    /// rebuilds it from the restored parameters.
+    ready: Option<Ready>,
+    /// The state was restored and `ready` is not rebuilt yet.
+    restored: bool,
+    /// Trajectory mode: δ per side (the switching pattern), kept across re-initialization.
+    pattern: Vec<f64>,
+    /// Parameters (as bits) `pattern` was optimised for (a cheap cache key).
+    pattern_key: Vec<u64>,
+    /// Every side has a δ and every corner switch is feasible (`pattern_feasible`).
+    pattern_feasible: bool,
+    start_time: f64,
+    follow: Follow,
+    held: Option<Held>,
+    unreachable_warned: bool,
+    measured: Measured,
+    /// What the outputs were last computed from (see [`command_key`]).
+    commanded: Option<CommandKey>,
+    /// Pattern and segment optimisations this instance ran (diagnostics; not in the state).
+    optimisations: usize,
+}
+
+impl Manipulator {
+    /// How many switching-pattern (trajectory mode) and segment (switch request) optimisations
+    /// this instance ran: `doStep` in trajectory mode runs none.
+    pub fn optimisations(&self) -> usize {
+        self.optimisations
+    }
+
+    /// The parameters that determine the pattern, as bits.
+    fn parameter_key(v: &Values) -> Vec<u64> {
+        VARIABLES
+            .iter()
+            .filter(|var| matches!(var.causality, prrr_fmi_export::Causality::Parameter))
+            .map(|var| match var.ty {
+                prrr_fmi_export::variables::VarType::Float64 => v.f64(var.vr).to_bits(),
+                prrr_fmi_export::variables::VarType::Int32 => v.i32(var.vr) as u64,
+                prrr_fmi_export::variables::VarType::Boolean => u64::from(v.bool(var.vr)),
+            })
+            .collect()
+    }
+
+    /// The built-in trajectory's schedule (trajectory mode), from the cached pattern when the
+    /// parameters are those it was optimised for, else from a new optimisation.
+    fn plan(&mut self, c: &Config, v: &Values, log: &Logger) -> Result<Timeline, ModelError> {
+        let trajectory = Trajectory::polygon("built-in", c.corners.clone(), c.trajectory_phi)
+            .map_err(|e| {
+                ModelError::error(format!(
+                    "built-in trajectory (corner1..{}): {e}",
+                    c.corners.len()
+                ))
+            })?;
+        // The polygon is travelled clockwise: its corner order is the schedule's.
+        let corners = trajectory.corners();
+        let key = Self::parameter_key(v);
+        if key != self.pattern_key || self.pattern.len() != corners.len() {
+            (self.pattern, self.pattern_feasible) = switching_pattern(c, &trajectory, log)?;
+            self.optimisations += usize::from(c.criterion.is_some());
+            self.pattern_key = key;
+            log.event(&format!(
+                "switching pattern (delta per side, m): {:?}",
+                self.pattern
+            ));
+        }
+        Ok(Timeline::new(
+            corners,
+            c.trajectory_phi,
+            &self.pattern,
+            &c.limits,
+        ))
+    }
+
+    fn write_pattern(&self, v: &mut Values) {
+        for k in 0..MAX_CORNERS {
+            v.set_f64(
+                vr::PATTERN_DELTA[k],
+                self.pattern.get(k).copied().unwrap_or(0.0),
+            );
+        }
+        let period = match &self.ready {
+            Some(Ready {
+                schedule: Schedule::Timeline(timeline),
+                ..
+            }) => timeline.period(),
+            _ => 0.0,
+        };
+        v.set_f64(vr::CYCLE_TIME, period);
+        v.set_bool(vr::PATTERN_FEASIBLE, self.pattern_feasible);
+    }
+
+    /// Computes and writes every output at time `t` (nothing before the model is ready; the
+    /// on-demand ones are marked pending).
+    fn update(&mut self, v: &mut Values, t: f64, log: Option<&Logger>) {
+        let Some(Ready {
+            config: c,
+            schedule,
+        }) = &self.ready
+        else {
+            return;
+        };
+        let cmd = match schedule {
+            Schedule::Timeline(timeline) => {
+                let sp = timeline.at(t - self.start_time);
+                Command {
+                    pose: sp.pose,
+                    velocity: sp.velocity,
+                    delta: sp.delta,
+                    delta_rate: sp.delta_rate,
+                    segment: sp.segment as i32,
+                    switching: sp.switching,
+                }
+            }
+            Schedule::Follow => self.follow.command(c, v, t, log),
+        };
+        let (pose, delta) = (cmd.pose, cmd.delta);
+        v.set_f64(vr::X, pose.x);
+        v.set_f64(vr::Y, pose.y);
+        v.set_f64(vr::PHI, pose.phi);
+        v.set_i32(vr::SEGMENT, cmd.segment);
+        v.set_bool(vr::SWITCHING, cmd.switching);
+        let evaluation =
+            PoseEvaluator::new(&c.geometry, &pose, c.mode).and_then(|e| e.jacobians(delta));
+        match evaluation {
+            Ok((ik, jacobian, homogenised)) => {
+                self.unreachable_warned = false;
+                let bound = linear_bound(&jacobian.j, &c.errors);
+                let held = Held {
+                    pose,
+                    j: jacobian.j,
+                    theta: ik.theta(),
+                    psi: ik.psi(),
+                    delta,
+                    det_a: jacobian.det_a,
+                    // 0 until computed: never observable, complete_outputs comes first (and
+                    // finite, as the export layer checks every output after a step).
+                    kappa: 0.0,
+                    eta: 0.0,
+                    gamma: 0.0,
+                    indices_pending: Some(homogenised),
+                    err: [bound.x, bound.y, bound.phi, bound.xy],
+                    nonlinear: [0.0; 2],
+                    nonlinear_pending: c.compute_nonlinear.then_some(ik),
+                    singular: jacobian.singular(),
+                };
+                let rates = joint_rates(&jacobian, cmd.velocity, cmd.delta_rate);
+                write_held(v, &held);
+                for (r, rate) in vr::THETA_DOT.iter().zip(rates) {
+                    v.set_f64(*r, rate);
+                }
+                v.set_f64(vr::DELTA_DOT, cmd.delta_rate);
+                v.set_bool(vr::REACHABLE, true);
+                self.held = Some(held);
+            }
+            Err(e) => {
+                if !self.unreachable_warned {
+                    if let Some(log) = log {
+                        log.warning(&format!(
+                            "desired pose x = {}, y = {}, phi = {} with delta = {delta}: {e}; holding the last valid setpoints",
+                            pose.x, pose.y, pose.phi
+                        ));
+                        self.unreachable_warned = true;
+                    }
+                }
+                write_held(v, &self.held.unwrap_or_default());
+                for r in vr::THETA_DOT {
+                    v.set_f64(r, 0.0);
+                }
+                v.set_f64(vr::DELTA_DOT, 0.0);
+                v.set_bool(vr::REACHABLE, false);
+            }
+        }
+        write_actual(&mut self.measured, v, c, pose);
+        self.commanded = Some(command_key(v, t));
+    }
+
+    /// After a restore: rebuilds the configuration and the schedule from the restored parameters
+    /// and pattern (without optimising).
+    fn rebuild_after_restore(&mut self, v: &Values) {
+        if !self.restored {
+            return;
+        }
+        let Ok(config) = Config::read(v) else {
+            return;
+        };
+        let schedule = match config.operating_mode {
+            OperatingMode::Follow => Schedule::Follow,
+            OperatingMode::Trajectory => {
+                let trajectory =
+                    Trajectory::polygon("built-in", config.corners.clone(), config.trajectory_phi);
+                match trajectory {
+                    Ok(t) if t.corners().len() == self.pattern.len() => {
+                        self.pattern_key = Self::parameter_key(v);
+                        self.pattern_feasible = v.bool(vr::PATTERN_FEASIBLE);
+                        Schedule::Timeline(Timeline::new(
+                            t.corners(),
+                            config.trajectory_phi,
+                            &self.pattern,
+                            &config.limits,
+                        ))
+                    }
+                    // Saved by an instance that was never planned: it stays unconfigured.
+                    _ => return,
+                }
+            }
+        };
+        self.ready = Some(Ready { config, schedule });
+        self.restored = false;
+    }
+}
+
+/// The switching pattern of the built-in trajectory and whether it is feasible (the
+/// non-redundant robot, δ = 0, has no pattern to fail, as in `MethodRun::feasible`).
+fn switching_pattern(
+    c: &Config,
+    trajectory: &Trajectory,
+    log: &Logger,
+) -> Result<(Vec<f64>, bool), ModelError> {
+    let Some(criterion) = c.criterion else {
+        return Ok((vec![0.0; trajectory.corners().len()], true));
+    };
+    let settings = OptimiserSettings {
+        criterion,
+        mode: c.mode,
+        sampling: Sampling::Count(c.samples_per_side),
+        ..OptimiserSettings::default()
+    };
+    let p = optimise_pattern(&c.geometry, trajectory, &settings)
+        .map_err(|e| ModelError::error(format!("switching pattern: {e}")))?;
+    for (k, note) in p.segment_notes.iter().enumerate() {
+        if !note.is_empty() {
+            log.warning(&format!(
+                "side {} of the built-in trajectory: {note}; delta = 0 used",
+                k + 1
+            ));
+        }
+    }
+    if !p.infeasible_corners.is_empty() {
+        log.warning(&format!(
+            "switching pattern: the delta switch at corner(s) {:?} crosses an unreachable or singular configuration",
+            p.infeasible_corners.iter().map(|c| c + 1).collect::<Vec<_>>()
+        ));
+    }
+    if p.corner_adjusted {
+        log.event(&format!(
+            "switching pattern re-chosen over the whole trajectory so that every corner switch is feasible (largest cost x{:.3})",
+            p.adjustment_cost_ratio
+        ));
+    }
+    Ok((p.deltas_or(0.0), p.feasible))
+}
+
+/// The time and the inputs the commanded configuration and everything derived from it
+/// (setpoints, indices, bounds) depend on: every input but the measured joints.
+type CommandKey = [u64; 8];
+
+fn command_key(v: &Values, t: f64) -> CommandKey {
+    [
+        t.to_bits(),
+        v.f64(vr::X_REF).to_bits(),
+        v.f64(vr::Y_REF).to_bits(),
+        v.f64(vr::PHI_REF).to_bits(),
+        v.f64(vr::DELTA_CMD).to_bits(),
+        v.f64(vr::TARGET_X).to_bits(),
+        v.f64(vr::TARGET_Y).to_bits(),
+        u64::from(v.i32(vr::SWITCH_REQUEST) as u32),
+    ]
+}
+
+/// The actual pose and its deviation from `desired`: forward kinematics of the measured joints
+/// (use_measured), left pending until read ([`Measured`]), else the desired pose itself.
+fn write_actual(measured: &mut Measured, v: &mut Values, c: &Config, desired: Pose) {
+    if c.use_measured {
+        measured.pending = true;
+    } else {
+        v.set_f64(vr::X_ACT, desired.x);
+        v.set_f64(vr::Y_ACT, desired.y);
+        v.set_f64(vr::PHI_ACT, desired.phi);
+        for r in [vr::DEV_X, vr::DEV_Y, vr::DEV_PHI, vr::DEV_XY] {
+            v.set_f64(r, 0.0);
+        }
+    }
+}
+
+/// θ̇ = B_rot⁻¹ (A ẋ − b_δ δ̇): eq 9 written as A ẋ = B q̇ and solved for the rotary joints,
+/// whose block of B is diagonal (eq 12), so no matrix is inverted. Zero where J is unbounded
+/// (type II) or a b_ii vanishes (type I).
+fn joint_rates(jacobian: &Jacobian, velocity: [f64; 3], delta_rate: f64) -> [f64; 3] {
+    if jacobian.type_two_singular() {
+        return [0.0; 3];
+    }
+    let (a, b) = (&jacobian.a, &jacobian.b);
+    let ax = a * Vector3::from(velocity);
+    let mut rates = [0.0; 3];
+    for (i, rate) in rates.iter_mut().enumerate() {
+        let b_ii = b[(i, i)];
+        if b_ii == 0.0 || !b_ii.is_finite() {
+            return [0.0; 3];
+        }
+        *rate = (ax[i] - b[(i, 3)] * delta_rate) / b_ii;
+    }
+    rates
+}
+
+/// What an output reports for a quantity that is unbounded (+∞ in the kinematics: κ, γ and the
+/// error bounds at a singularity, the nonlinear worst case where a corner has no pose): the
+/// largest finite Float64, so that no output is ever non-finite (`singular` says why).
+#[inline]
+fn unbounded_as_max(x: f64) -> f64 {
+    if x == f64::INFINITY {
+        f64::MAX
+    } else {
+        x
+    }
+}
+
+fn write_held(v: &mut Values, h: &Held) {
+    for k in 0..3 {
+        v.set_f64(vr::THETA[k], h.theta[k]);
+        v.set_f64(vr::PSI[k], h.psi[k]);
+    }
+    v.set_f64(vr::DELTA, h.delta);
+    v.set_f64(vr::DET_A, h.det_a);
+    v.set_f64(vr::KAPPA, unbounded_as_max(h.kappa));
+    v.set_f64(vr::ETA, h.eta);
+    v.set_f64(vr::GAMMA, unbounded_as_max(h.gamma));
+    for (r, x) in [vr::ERR_X, vr::ERR_Y, vr::ERR_PHI, vr::ERR_XY]
+        .iter()
+        .zip(h.err)
+    {
+        v.set_f64(*r, unbounded_as_max(x));
+    }
+    v.set_f64(vr::NL_ERR_XY, unbounded_as_max(h.nonlinear[0]));
+    v.set_f64(vr::NL_ERR_PHI, unbounded_as_max(h.nonlinear[1]));
+    v.set_bool(vr::SINGULAR, h.singular);
+}
+
+impl Model for Manipulator {
+    fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), ModelError> {
+        let config = Config::read(v)?;
+        let delta = match (config.operating_mode, config.delta_source) {
+            (OperatingMode::Follow, DeltaSource::Hold) => config.delta_hold,
+            (OperatingMode::Follow, DeltaSource::Input) => {
+                let (lo, hi) = config.geometry.delta_range();
+                v.f64(vr::DELTA_CMD).clamp(lo, hi)
+            }
+            _ => 0.0,
+        };
+        // A fresh state; only the pattern cache survives.
+        *self = Manipulator {
+            pattern: std::mem::take(&mut self.pattern),
+            pattern_key: std::mem::take(&mut self.pattern_key),
+            pattern_feasible: self.pattern_feasible,
+            optimisations: self.optimisations,
+            start_time: v.time(),
+            follow: Follow {
+                delta,
+                last_request: v.i32(vr::SWITCH_REQUEST),
+                ..Follow::default()
+            },
+            ..Manipulator::default()
+        };
+        let schedule = match config.operating_mode {
+            OperatingMode::Trajectory => match self.plan(&config, v, log) {
+                Ok(timeline) => Schedule::Timeline(timeline),
+                Err(e) => {
+                    // Nothing of a failed plan may be reused.
+                    self.pattern.clear();
+                    self.pattern_key.clear();
+                    return Err(e);
+                }
+            },
+            OperatingMode::Follow => {
+                self.pattern.clear();
+                self.pattern_key.clear();
+                self.pattern_feasible = true;
+                Schedule::Follow
+            }
+        };
+        let follow = matches!(schedule, Schedule::Follow);
+        self.ready = Some(Ready { config, schedule });
+        self.write_pattern(v);
+        let t = v.time();
+        self.update(v, t, Some(log));
+        if follow {
+            self.follow.previous_reference = Some((
+                t,
+                [v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI), v.f64(vr::DELTA)],
+            ));
+        }
+        Ok(())
+    }
+
+    fn evaluate(&mut self, v: &mut Values) {
+        self.rebuild_after_restore(v);
+        let t = v.time();
+        if self.commanded != Some(command_key(v, t)) {
+            self.update(v, t, None);
+            return;
+        }
+        // Only the measured joints changed (a closed loop sets them after every step): the
+        // commanded configuration stands, only the actual pose is redone.
+        if let Some(ready) = &self.ready {
+            let desired = Pose::new(v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI));
+            write_actual(&mut self.measured, v, &ready.config, desired);
+        }
+    }
+
+    fn complete_outputs(&mut self, v: &mut Values, requested: Option<&[ValueRef]>, log: &Logger) {
+        let Some(ready) = &self.ready else {
+            return;
+        };
+        let wanted = |outputs: &[ValueRef]| {
+            requested.is_none_or(|vrs| vrs.iter().any(|r| outputs.contains(r)))
+        };
+        if self.measured.pending && wanted(&ACTUAL) {
+            self.measured
+                .complete(v, &ready.config, self.held.as_ref(), log);
+        }
+        if let Some(held) = &mut self.held {
+            held.complete(&ready.config, v, wanted);
+        }
+    }
+
+    fn step(&mut self, v: &mut Values, t: f64, h: f64, log: &Logger) -> Result<(), ModelError> {
+        self.rebuild_after_restore(v);
+        let Some(ready) = &self.ready else {
+            return Err(ModelError::error(
+                "the manipulator is not configured (its initialization failed)",
+            ));
+        };
+        let follow = matches!(ready.schedule, Schedule::Follow);
+        if follow && ready.config.delta_source == DeltaSource::Switched {
+            let optimised = self.follow.handle_switch_request(&ready.config, v, t, log);
+            self.optimisations += usize::from(optimised);
+        }
+        self.update(v, t + h, Some(log));
+        if follow {
+            let reference = [v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI), v.f64(vr::DELTA)];
+            // A step too short to change the time (t + h rounds to t) keeps the last rate.
+            if let Some((t0, r0)) = self.follow.previous_reference.filter(|(t0, _)| t + h > *t0) {
+                let dt = t + h - t0;
+                let rate: [f64; 4] = std::array::from_fn(|k| (reference[k] - r0[k]) / dt);
+                if let Some(k) = rate.iter().position(|r| !r.is_finite()) {
+                    let name = ["x_ref", "y_ref", "phi_ref", "delta"][k];
+                    return Err(ModelError::error(format!(
+                        "{name} moved from {:e} to {:e} within {dt:e} s: its rate overflows \
+                         (theta*_dot, delta_dot)",
+                        r0[k], reference[k]
+                    )));
+                }
+                self.follow.reference_rate = rate;
+            }
+            self.follow.previous_reference = Some((t + h, reference));
+        }
+        Ok(())
+    }
+
+    fn partial_derivative(&self, v: &Values, unknown: ValueRef, known: ValueRef) -> Option<f64> {
+        match &self.ready {
+            Some(ready) => partials(&ready.config, v, unknown, known),
+            // Right after a restore the configuration is not rebuilt yet (this takes `&self`);
+            // the restored parameters are in `v`.
+            None if self.restored => partials(&Config::read(v).ok()?, v, unknown, known),
+            None => None,
+        }
+    }
+
+    fn save_state(&self, w: &mut Writer) {
+        w.u8(STATE_VERSION);
+        w.f64(self.start_time);
+        w.u32(self.pattern.len() as u32);
+        for d in &self.pattern {
+            w.f64(*d);
+        }
+        let f = &self.follow;
+        w.f64(f.delta);
+        match f.switch {
+            Some(s) => {
+                w.bool(true);
+                w.f64(s.start);
+                w.f64(s.from);
+                w.f64(s.to);
+            }
+            None => w.bool(false),
+        }
+        w.i32(f.last_request);
+        w.i32(f.switches_done);
+        match f.previous_reference {
+            Some((t, r)) => {
+                w.bool(true);
+                w.f64(t);
+                for x in r {
+                    w.f64(x);
+                }
+            }
+            None => w.bool(false),
+        }
+        for x in f.reference_rate {
+            w.f64(x);
+        }
+        match self.held {
+            Some(h) => {
+                w.bool(true);
+                for x in [h.pose.x, h.pose.y, h.pose.phi].iter().chain(&h.j) {
+                    w.f64(*x);
+                }
+                for x in h.theta.iter().chain(&h.psi) {
+                    w.f64(*x);
+                }
+                let [kappa, eta, gamma] = h.indices_now();
+                for x in [h.delta, h.det_a, kappa, eta, gamma] {
+                    w.f64(x);
+                }
+                let nonlinear = match &self.ready {
+                    Some(ready) => h.nonlinear_now(&ready.config),
+                    None => h.nonlinear,
+                };
+                for x in h.err.iter().chain(&nonlinear) {
+                    w.f64(*x);
+                }
+                w.bool(h.singular);
+            }
+            None => w.bool(false),
+        }
+        match self.measured.pose {
+            Some(p) => {
+                w.bool(true);
+                w.f64(p.x);
+                w.f64(p.y);
+                w.f64(p.phi);
+            }
+            None => w.bool(false),
+        }
+        w.bool(self.unreachable_warned);
+        w.bool(f.delta_warned);
+        w.bool(self.measured.warned);
+    }
+
+    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), String> {
+        let version = r.u8()?;
+        if version != STATE_VERSION {
+            return Err(format!(
+                "manipulator state version {version}, expected {STATE_VERSION}"
+            ));
+        }
+        let start_time = r.f64()?;
+        let n = r.u32()? as usize;
+        if n > MAX_CORNERS {
+            return Err(format!(
+                "manipulator state holds {n} pattern values, at most {MAX_CORNERS}"
+            ));
+        }
+        let pattern = (0..n).map(|_| r.f64()).collect::<Result<Vec<_>, _>>()?;
+        let mut follow = Follow {
+            delta: r.f64()?,
+            ..Follow::default()
+        };
+        follow.switch = if r.bool()? {
+            Some(Switch {
+                start: r.f64()?,
+                from: r.f64()?,
+                to: r.f64()?,
+            })
+        } else {
+            None
+        };
+        follow.last_request = r.i32()?;
+        follow.switches_done = r.i32()?;
+        follow.previous_reference = if r.bool()? {
+            let t = r.f64()?;
+            Some((t, [r.f64()?, r.f64()?, r.f64()?, r.f64()?]))
+        } else {
+            None
+        };
+        follow.reference_rate = [r.f64()?, r.f64()?, r.f64()?, r.f64()?];
+        let held = if r.bool()? {
+            let mut h = Held {
+                pose: Pose::new(r.f64()?, r.f64()?, r.f64()?),
+                ..Held::default()
+            };
+            for x in h.j.iter_mut() {
+                *x = r.f64()?;
+            }
+            for x in h.theta.iter_mut().chain(h.psi.iter_mut()) {
+                *x = r.f64()?;
+            }
+            h.delta = r.f64()?;
+            h.det_a = r.f64()?;
+            h.kappa = r.f64()?;
+            h.eta = r.f64()?;
+            h.gamma = r.f64()?;
+            for x in h.err.iter_mut().chain(h.nonlinear.iter_mut()) {
+                *x = r.f64()?;
+            }
+            h.singular = r.bool()?;
+            Some(h)
+        } else {
+            None
+        };
+        let pose = if r.bool()? {
+            Some(Pose::new(r.f64()?, r.f64()?, r.f64()?))
+        } else {
+            None
+        };
+        let mut measured = Measured {
+            pending: false,
+            pose,
+            warned: false,
+        };
+        let unreachable_warned = r.bool()?;
+        follow.delta_warned = r.bool()?;
+        measured.warned = r.bool()?;
+        *self = Manipulator {
+            ready: None,
+            restored: true,
+            pattern,
+            pattern_key: Vec::new(),
+            pattern_feasible: false,
+            start_time,
+            follow,
+            held,
+            unreachable_warned,
+            measured,
+            commanded: None,
+            optimisations: 0,
+        };
+        Ok(())
+    }
+}
+
+/// Analytic partial derivatives of the kinematic outputs w.r.t. the inputs (eq 9 and FK).
+fn partials(c: &Config, v: &Values, unknown: ValueRef, known: ValueRef) -> Option<f64> {
+    let follow = c.operating_mode == OperatingMode::Follow;
+    let pose_input = [vr::X_REF, vr::Y_REF, vr::PHI_REF]
+        .iter()
+        .position(|&r| r == known);
+    let delta_input = known == vr::DELTA_CMD;
+    let measured_input = vr::THETA_MEAS
+        .iter()
+        .chain(std::iter::once(&vr::DELTA_MEAS))
+        .position(|&r| r == known);
+    let input_drives_delta =
+        follow && c.delta_source == DeltaSource::Input && v.f64(vr::DELTA_CMD) == v.f64(vr::DELTA);
+    // The direction in (x, y, φ, δ) that the known input moves the commanded configuration.
+    let command_direction: Option<[f64; 4]> = match (pose_input, delta_input) {
+        (Some(k), _) if follow => Some(std::array::from_fn(|i| f64::from(u8::from(i == k)))),
+        (_, true) if input_drives_delta => Some([0.0, 0.0, 0.0, 1.0]),
+        (Some(_), _) | (_, true) => Some([0.0; 4]),
+        _ => None,
+    };
+    let pose = Pose::new(v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI));
+    if let Some(dir) = command_direction {
+        // Outputs of the commanded configuration.
+        if let Some(k) = [vr::X, vr::Y, vr::PHI, vr::DELTA]
+            .iter()
+            .position(|&r| r == unknown)
+        {
+            return Some(dir[k]);
+        }
+        if let Some(k) = [vr::DEV_X, vr::DEV_Y, vr::DEV_PHI]
+            .iter()
+            .position(|&r| r == unknown)
+        {
+            return Some(if c.use_measured { -dir[k] } else { 0.0 });
+        }
+        if unknown == vr::DEV_XY {
+            let (dx, dy) = (v.f64(vr::DEV_X), v.f64(vr::DEV_Y));
+            let n = dx.hypot(dy);
+            return Some(if c.use_measured && n > 0.0 {
+                -(dx * dir[0] + dy * dir[1]) / n
+            } else {
+                0.0
+            });
+        }
+        if [vr::X_ACT, vr::Y_ACT, vr::PHI_ACT].contains(&unknown) {
+            return Some(if c.use_measured {
+                0.0
+            } else {
+                dir[((unknown - vr::X_ACT) as usize).min(2)]
+            });
+        }
+        let theta = vr::THETA.iter().position(|&r| r == unknown);
+        let psi = vr::PSI.iter().position(|&r| r == unknown);
+        if theta.is_none() && psi.is_none() {
+            return None;
+        }
+        if dir == [0.0; 4] {
+            return Some(0.0);
+        }
+        let ev = PoseEvaluator::new(&c.geometry, &pose, c.mode)
+            .ok()?
+            .at(v.f64(vr::DELTA), &c.errors)
+            .ok()?;
+        let rates = joint_rates(&ev.jacobian, [dir[0], dir[1], dir[2]], dir[3]);
+        if let Some(i) = theta {
+            return Some(rates[i]);
+        }
+        let i = psi?;
+        return Some(elbow_rate(c, &ev, i, dir, rates[i]));
+    }
+    let k = measured_input?;
+    if !c.use_measured {
+        return ACTUAL.contains(&unknown).then_some(0.0);
+    }
+    // x_act = FK(θ_meas, δ_meas): its derivative is J at the actual configuration.
+    let actual = Pose::new(v.f64(vr::X_ACT), v.f64(vr::Y_ACT), v.f64(vr::PHI_ACT));
+    let (_, jac, _) = PoseEvaluator::new(&c.geometry, &actual, c.mode)
+        .ok()?
+        .jacobians(v.f64(vr::DELTA_MEAS))
+        .ok()?;
+    let j: Matrix3x4<f64> = jac.j;
+    if !j.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let row = [vr::X_ACT, vr::Y_ACT, vr::PHI_ACT]
+        .iter()
+        .position(|&r| r == unknown)
+        .or_else(|| {
+            [vr::DEV_X, vr::DEV_Y, vr::DEV_PHI]
+                .iter()
+                .position(|&r| r == unknown)
+        });
+    if let Some(r) = row {
+        return Some(j[(r, k)]);
+    }
+    if unknown == vr::DEV_XY {
+        let (dx, dy) = (v.f64(vr::DEV_X), v.f64(vr::DEV_Y));
+        let n = dx.hypot(dy);
+        return Some(if n > 0.0 {
+            (dx * j[(0, k)] + dy * j[(1, k)]) / n
+        } else {
+            0.0
+        });
+    }
+    None
+}
+
+/// ψ̇_i for a configuration rate `dir` = (ẋ, ẏ, φ̇, δ̇) with θ̇_i = `theta_rate`:
+/// ψ_i = ∠(B_i − M_i) − θ_i, and d∠e/dt = (e × ė)/|e|².
+fn elbow_rate(c: &Config, ev: &Evaluation, i: usize, dir: [f64; 4], theta_rate: f64) -> f64 {
+    let chain = &ev.ik.chains[i];
+    let arm = ev.ik.joints.arm[i];
+    let joint_velocity = Point::new(dir[0] - dir[2] * arm.y, dir[1] + dir[2] * arm.x);
+    let base_velocity = if i == 0 {
+        c.geometry.axis() * dir[3]
+    } else {
+        Point::zeros()
+    };
+    let d = chain.direction;
+    let elbow_velocity =
+        base_velocity + Point::new(-d.y, d.x) * (c.geometry.proximal(i) * theta_rate);
+    let e = chain.distal;
+    let e_dot = joint_velocity - elbow_velocity;
+    e.perp(&e_dot) / e.norm_squared() - theta_rate
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use prrr_fmi_export::logger::Sink;
+    use prrr_fmi_export::Catalog;
+
+    fn start_values() -> Values {
+        static CATALOG: Catalog = Catalog::new(&[crate::ENTRY]);
+        CATALOG.models()[0].start_values.clone()
+    }
+
+    /// Steps `m` at 1 ms from `v.time()` for `duration`, as the layer does.
+    fn run(m: &mut Manipulator, v: &mut Values, duration: f64, log: &Logger) {
+        let h = 1e-3;
+        let steps = (duration / h).ceil() as usize;
+        for _ in 0..steps {
+            let t = v.time();
+            m.step(v, t, h, log).unwrap();
+            v.set_time(t + h);
+        }
+    }
+
+    #[test]
+    fn trajectory_mode_optimises_at_initialization_only() {
+        let log = Logger::new(Sink::None, false);
+        let mut v = start_values();
+        let mut m = Manipulator::default();
+        m.initialize(&mut v, &log).unwrap();
+        assert_eq!(m.optimisations(), 1);
+        // Initialization mode re-initializes on every read after a set: unchanged parameters
+        // reuse the pattern.
+        m.initialize(&mut v, &log).unwrap();
+        assert_eq!(m.optimisations(), 1);
+        // One and a half cycles, through every corner switch.
+        let period = v.f64(vr::CYCLE_TIME);
+        assert!(period > 1.0);
+        run(&mut m, &mut v, 1.5 * period, &log);
+        assert_eq!(m.optimisations(), 1, "doStep never optimises");
+        // A changed parameter is optimised again, at initialization.
+        v.set_i32(vr::CRITERION, 1);
+        m.initialize(&mut v, &log).unwrap();
+        assert_eq!(m.optimisations(), 2);
+    }
+
+    #[test]
+    fn a_restored_state_rebuilds_its_schedule_without_optimising() {
+        let log = Logger::new(Sink::None, false);
+        let mut v = start_values();
+        let mut m = Manipulator::default();
+        m.initialize(&mut v, &log).unwrap();
+        run(&mut m, &mut v, 3.0, &log);
+        let mut w = Writer::default();
+        m.save_state(&mut w);
+        let mut restored = Manipulator::default();
+        restored.load_state(&mut Reader::new(&w.bytes)).unwrap();
+        let mut u = v.clone();
+        run(&mut m, &mut v, 5.0, &log);
+        run(&mut restored, &mut u, 5.0, &log);
+        assert_eq!(restored.optimisations(), 0);
+        // Every output as an importer reads it (the on-demand ones computed).
+        m.complete_outputs(&mut v, None, &log);
+        restored.complete_outputs(&mut u, None, &log);
+        assert_eq!(u, v, "the restored instance continues identically");
+    }
+
+    #[test]
+    fn follow_mode_optimises_once_per_switch_request() {
+        let log = Logger::new(Sink::None, false);
+        let mut v = start_values();
+        v.set_i32(vr::OPERATING_MODE, 1);
+        v.set_i32(vr::DELTA_SOURCE, 2);
+        v.set_f64(vr::TARGET_X, 0.3);
+        v.set_f64(vr::TARGET_Y, 0.7);
+        let mut m = Manipulator::default();
+        m.initialize(&mut v, &log).unwrap();
+        assert_eq!(m.optimisations(), 0, "follow mode has no built-in pattern");
+        run(&mut m, &mut v, 0.1, &log);
+        assert_eq!(m.optimisations(), 0);
+        v.set_i32(vr::SWITCH_REQUEST, 1);
+        run(&mut m, &mut v, 2.0, &log);
+        assert_eq!(m.optimisations(), 1);
+        v.set_i32(vr::SWITCH_REQUEST, 2);
+        run(&mut m, &mut v, 0.1, &log);
+        assert_eq!(m.optimisations(), 2);
+    }
+}

@@ -1,0 +1,174 @@
+//! One model per shipped library: each FMU's binary instantiates its own model only. Given the
+//! GUID / instantiation token of the other model it returns NULL and logs a message that names
+//! the FMU it is; given its own, it instantiates.
+
+use std::ffi::{c_char, c_void, CStr};
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+use fmi_sys::fmi2 as sys2;
+use fmi_sys::fmi3 as sys3;
+use prrr::fmi::description::FmiVersion;
+use prrr::fmi::registry::Prepared;
+use prrr::package::{fmu_file_name, Target};
+
+use crate::common::{cstring, fmi2_callbacks, fmi2_messages};
+use crate::harness_common::packaged;
+
+/// The host library of `prepared`'s FMU of `version`, unpacked into a folder of its own.
+fn shipped_library(prepared: &Prepared, version: FmiVersion) -> PathBuf {
+    let target = Target::host().unwrap();
+    let fmu = packaged().join(fmu_file_name(prepared, version));
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
+    let entry = format!(
+        "binaries/{}/{}",
+        target.folder(version).unwrap(),
+        target.library_name(prepared.info().model_identifier)
+    );
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut zip.by_name(&entry).unwrap(), &mut bytes).unwrap();
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("one-model-{}", std::process::id()))
+        .join(version.tag());
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(target.library_name(prepared.info().model_identifier));
+    std::fs::write(&path, bytes).unwrap();
+    path
+}
+
+static FMI3_LOG: Mutex<Vec<String>> = Mutex::new(Vec::new());
+
+unsafe extern "C" fn fmi3_log(
+    _env: *mut c_void,
+    _status: sys3::fmi3Status,
+    _category: *const c_char,
+    message: *const c_char,
+) {
+    // SAFETY (test): the FMU passes a NUL-terminated message.
+    let text = unsafe { CStr::from_ptr(message) }
+        .to_string_lossy()
+        .into_owned();
+    FMI3_LOG.lock().unwrap().push(text);
+}
+
+/// Instantiates `library`'s FMI 2 model with `token`; frees a non-NULL instance.
+fn fmi2_instantiate(library: &libloading::Library, name: &str, token: &str) -> bool {
+    let callbacks = Box::new(fmi2_callbacks());
+    let (n, guid) = (cstring(name), cstring(token));
+    // SAFETY (test): the symbols have the header's signatures (checked at build time of the
+    // library); the strings and callbacks outlive the calls.
+    unsafe {
+        let instantiate = library
+            .get::<unsafe extern "C" fn(
+                sys2::fmi2String,
+                sys2::fmi2Type,
+                sys2::fmi2String,
+                sys2::fmi2String,
+                *const sys2::fmi2CallbackFunctions,
+                sys2::fmi2Boolean,
+                sys2::fmi2Boolean,
+            ) -> sys2::fmi2Component>(b"fmi2Instantiate")
+            .unwrap();
+        let free = library
+            .get::<unsafe extern "C" fn(sys2::fmi2Component)>(b"fmi2FreeInstance")
+            .unwrap();
+        let c = instantiate(
+            n.as_ptr(),
+            sys2::fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &*callbacks,
+            0,
+            0,
+        );
+        let made = !c.is_null();
+        free(c);
+        made
+    }
+}
+
+/// Instantiates `library`'s FMI 3 model with `token`; frees a non-NULL instance.
+fn fmi3_instantiate(library: &libloading::Library, name: &str, token: &str) -> bool {
+    let (n, token) = (cstring(name), cstring(token));
+    // SAFETY (test): as in `fmi2_instantiate`.
+    unsafe {
+        let instantiate = library
+            .get::<unsafe extern "C" fn(
+                sys3::fmi3String,
+                sys3::fmi3String,
+                sys3::fmi3String,
+                sys3::fmi3Boolean,
+                sys3::fmi3Boolean,
+                sys3::fmi3Boolean,
+                sys3::fmi3Boolean,
+                *const sys3::fmi3ValueReference,
+                usize,
+                sys3::fmi3InstanceEnvironment,
+                sys3::fmi3LogMessageCallback,
+                sys3::fmi3IntermediateUpdateCallback,
+            ) -> sys3::fmi3Instance>(b"fmi3InstantiateCoSimulation")
+            .unwrap();
+        let free = library
+            .get::<unsafe extern "C" fn(sys3::fmi3Instance)>(b"fmi3FreeInstance")
+            .unwrap();
+        let c = instantiate(
+            n.as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            std::ptr::null(),
+            0,
+            std::ptr::null_mut(),
+            Some(fmi3_log),
+            None,
+        );
+        let made = !c.is_null();
+        free(c);
+        made
+    }
+}
+
+#[test]
+fn each_shipped_library_refuses_the_other_models_token() {
+    let models = prrr::models::catalog().models();
+    assert!(models.len() >= 2);
+    for own in models {
+        let identifier = own.info().model_identifier;
+        for version in FmiVersion::BOTH {
+            let path = shipped_library(own, version);
+            // SAFETY (test): loading an FMU library runs no initialiser with preconditions.
+            let library = unsafe { libloading::Library::new(&path) }.unwrap();
+            for other in models {
+                let name = format!(
+                    "one-model {identifier} {} {}",
+                    version.tag(),
+                    other.info().name
+                );
+                let token = &other.rendered(version).token;
+                FMI3_LOG.lock().unwrap().clear();
+                let made = match version {
+                    FmiVersion::Fmi2 => fmi2_instantiate(&library, &name, token),
+                    FmiVersion::Fmi3 => fmi3_instantiate(&library, &name, token),
+                };
+                let messages: Vec<String> = match version {
+                    FmiVersion::Fmi2 => fmi2_messages(&name).into_iter().map(|(_, m)| m).collect(),
+                    FmiVersion::Fmi3 => FMI3_LOG.lock().unwrap().clone(),
+                };
+                if std::ptr::eq(own, other) {
+                    assert!(made, "{identifier} refused its own token: {messages:?}");
+                } else {
+                    assert!(!made, "{identifier} instantiated {}", other.info().name);
+                    assert!(
+                        messages.iter().any(|m| m.contains(identifier)
+                            && m.contains(token.as_str())
+                            && m.contains("returning NULL")),
+                        "{identifier} {version:?}: no message naming the FMU: {messages:?}"
+                    );
+                }
+            }
+        }
+    }
+}
