@@ -133,6 +133,10 @@ fn forward_inverts_inverse_kinematics() {
         assert!((fk.pose.phi - pose.phi).abs() < 1e-12);
         assert!(fk.iterations < 10);
         assert_eq!(fk.det_a.signum(), ev.jacobian.det_a.signum());
+        // FK's det A (unscaled) is the Jacobian's (made dimensionless) at the same pose (FK's
+        // is taken before its last Newton step, up to 10⁻⁸ away).
+        let det_a = fk.det_a / g.det_a_scale();
+        assert!((det_a - ev.jacobian.det_a).abs() <= 1e-6 * ev.jacobian.det_a.abs());
     }
 }
 
@@ -174,6 +178,65 @@ fn forward_kinematics_near_a_solution_finds_the_same_pose() {
         }
     }
     assert!(compared > 5000, "{compared} compared");
+}
+
+/// What FK near a solution promises beyond the root: from the first-order prediction x + J·Δq,
+/// whose error is O(|Δq|²), Newton needs fewer iterations than from x itself, whose error is
+/// O(|Δq|) — for joint changes of 10⁻⁴ to 10⁻³ and across the ±π wrap of θ (then the change
+/// is taken the short way round); beyond its prediction range (a joint changed by 3·10⁻² > 10⁻²)
+/// it is plain FK from x, bit for bit.
+#[test]
+fn forward_kinematics_near_a_solution_saves_iterations() {
+    let g = Geometry::table_i();
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let (mut inside, mut fewer, mut beyond) = (0, 0, 0);
+    for _ in 0..1000 {
+        let (pose, delta, _, ev) = random_regular(&mut rng, &g);
+        let from = ev.ik.actuators();
+        let far = rng.random_bool(0.5);
+        let size = if far {
+            1e-3
+        } else {
+            [1e-4, 1e-3][rng.random_range(0..2)]
+        };
+        let mut dq: [f64; 4] = std::array::from_fn(|_| rng.random_range(-size..size));
+        if far {
+            dq[rng.random_range(0..3)] = [-3e-2, 3e-2][rng.random_range(0..2)];
+        }
+        let delta_to = delta + dq[3];
+        if !(-0.5..=0.5).contains(&delta_to) {
+            continue;
+        }
+        let theta: [f64; 3] = std::array::from_fn(|i| from[i] + dq[i]);
+        let turned = [
+            theta[0] - std::f64::consts::TAU,
+            theta[1] + std::f64::consts::TAU,
+            theta[2],
+        ];
+        for joints in [theta, turned] {
+            let Ok(plain) = forward_kinematics(&g, joints, delta_to, &pose) else {
+                continue;
+            };
+            let near =
+                forward_kinematics_near(&g, joints, delta_to, &pose, from, &ev.jacobian.j).unwrap();
+            if far {
+                beyond += 1;
+                assert_eq!(near, plain, "a change of {dq:?} from {pose:?}");
+            } else {
+                inside += 1;
+                fewer += usize::from(near.iterations < plain.iterations);
+                assert!(near.iterations <= plain.iterations, "{near:?} vs {plain:?}");
+            }
+        }
+    }
+    assert!(
+        inside > 500 && beyond > 500,
+        "{inside} inside, {beyond} beyond"
+    );
+    assert!(
+        fewer * 10 >= inside * 9,
+        "fewer iterations in {fewer} of {inside}"
+    );
 }
 
 #[test]

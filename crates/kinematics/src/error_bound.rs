@@ -293,6 +293,60 @@ mod tests {
         Ok(worst)
     }
 
+    /// What the pruning relies on: where Newton's first step gives a corner an estimate, the
+    /// estimate lies within its error bound of the corner's solved deviation (√2 times it for
+    /// Δxy), over random configurations and error boxes from 0.3 to 3 times the paper's, near
+    /// singularities too. Almost always: the bound is a heuristic, see the assertion.
+    #[test]
+    fn first_step_estimates_lie_within_their_bounds() {
+        let g = Geometry::table_i();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let (mut estimates, mut beyond, mut largest) = (0, 0, 0.0f64);
+        for _ in 0..4000 {
+            let pose = Pose::new(
+                rng.random_range(-0.2..1.4),
+                rng.random_range(-0.3..1.4),
+                rng.random_range(-1.6..1.6),
+            );
+            let delta = rng.random_range(-0.5..=0.5);
+            let mode = WorkingMode::all()[rng.random_range(0..8)];
+            let scale = [0.3, 1.0, 3.0][rng.random_range(0..3)];
+            let errors =
+                JointErrors::new(JointErrors::paper().values().map(|x| x * scale)).unwrap();
+            let Ok(ev) = evaluate(&g, &pose, delta, mode, &errors) else {
+                continue;
+            };
+            let error_box = ErrorBox::new(&g, &ev.ik, &errors);
+            for k in 0..16 {
+                let Some((d, error)) = error_box.corners[k].estimate else {
+                    continue;
+                };
+                let Ok(solved) = error_box.solve(&g, k) else {
+                    continue;
+                };
+                estimates += 1;
+                let off = [
+                    (d.x - solved.x).abs(),
+                    (d.y - solved.y).abs(),
+                    (d.phi - solved.phi).abs(),
+                    (d.xy - solved.xy).abs() / std::f64::consts::SQRT_2,
+                ];
+                for o in off {
+                    largest = largest.max(o / error);
+                    beyond += usize::from(o > error);
+                }
+            }
+        }
+        assert!(estimates > 20_000, "{estimates} estimates");
+        // The bound is heuristic (a quadratic estimate times 10³): here it fails for 1 of the
+        // 98436 components, by 6 %.
+        assert!(
+            beyond * 4000 <= estimates && largest < 2.0,
+            "{beyond} of {} components beyond their bound, by up to {largest:.2}×",
+            4 * estimates
+        );
+    }
+
     /// Pruning the corners changes nothing: every component is that of solving all 16 corners,
     /// over random configurations and error boxes from a tenth to three times the paper's.
     #[test]
