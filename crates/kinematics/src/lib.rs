@@ -10,8 +10,10 @@
 //! | eq 16–18 R, J′ | [`homogenised`] |
 //! | eq 15, 19, 20 κ, η, γ | [`indices`] |
 //! | eq 13, 14, 21 error bounds, nonlinear worst case | [`error_bound`] |
+//! | rigid-body inverse dynamics (not in the paper): the drives' loads | [`dynamics`] |
 //! | all of it at once | [`evaluation`] |
 
+pub mod dynamics;
 pub mod error;
 pub mod error_bound;
 pub mod evaluation;
@@ -23,6 +25,7 @@ pub mod inverse;
 pub mod jacobian;
 pub mod pose;
 
+pub use dynamics::{inverse_dynamics, DynamicsError, MassProperties, Motion};
 pub use error::{ForwardError, KinematicsError};
 pub use error_bound::{linear_bound, nonlinear_worst_case, PoseError};
 pub use evaluation::{evaluate, Evaluation, PoseEvaluator};
