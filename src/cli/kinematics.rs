@@ -11,6 +11,9 @@ use crate::kinematics::{
 };
 
 /// Evaluate poses: inverse kinematics, Jacobians, κ, η, γ and the pose-error bounds (SI units).
+///
+/// `det_a` is det A of eq 10 made dimensionless by l12·l22·l32·|B'1B'3| (as the FMU's `det_a`):
+/// its sign is the assembly mode, |det_a| → 0 at a type-II singularity.
 #[derive(Debug, Args)]
 pub struct KinematicsArgs {
     /// Input CSV with columns x,y,phi,delta [m, m, rad, m] and optionally mode1,mode2,mode3 (±1);

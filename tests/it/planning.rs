@@ -154,15 +154,7 @@ fn the_papers_qualitative_findings_hold() {
     let gamma = find(PaperTrajectory::III, 45.0, Method::Gain);
     assert!(eta.improvement_xy_pct < -10.0, "{eta:?}");
     assert!(gamma.improvement_xy_pct > 0.0, "{gamma:?}");
-    // The non-singular 3RRR column reproduces the paper within 20 % (our trajectories were chosen
-    // for that, docs/reproduction.md); an independent check of eq 3–14 and of the conventions.
-    for r in rows
-        .iter()
-        .filter(|r| r.method == Method::NonRedundant && !r.singular)
-    {
-        let ratio = r.dxy_max_mm / r.paper.0;
-        assert!((0.8..1.2).contains(&ratio), "{r:?}");
-    }
+    // Each cell against the paper's value, to its own documented tolerance: paper_tables.rs.
 }
 
 #[test]
