@@ -14,7 +14,7 @@ pub fn set_refusal(v: &Variable, mode: Mode) -> Option<&'static str> {
         C::CalculatedParameter => return Some("calculated parameters cannot be set"),
         C::Local => return Some("local variables cannot be set"),
         C::Independent => return Some("the independent variable cannot be set"),
-        C::Parameter | C::Input => {}
+        C::Parameter | C::StructuralParameter | C::Input => {}
     }
     if v.variability == Variability::Constant {
         return Some("constants cannot be set");

@@ -65,6 +65,7 @@ fn causality_name(c: Causality) -> &'static str {
         Causality::Output => "output",
         Causality::Local => "local",
         Causality::Independent => "independent",
+        Causality::StructuralParameter => "structuralParameter",
     }
 }
 

@@ -33,34 +33,8 @@ pub enum VarType {
     Boolean,
 }
 
-/// FMI causality.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-}
-
-/// FMI variability.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-/// FMI `initial` attribute.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
-}
+/// FMI causality, variability and `initial`: the words exporter and importer share.
+pub use prrr_fmi_vocabulary::{Causality, Initial, Variability};
 
 /// Start value of a variable; its variant always matches the variable's [`VarType`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -235,7 +209,7 @@ impl Variable {
         }
         match (self.causality, self.variability) {
             (_, Variability::Constant) => Some(Initial::Exact),
-            (Causality::Parameter, _) => Some(Initial::Exact),
+            (Causality::Parameter | Causality::StructuralParameter, _) => Some(Initial::Exact),
             (Causality::CalculatedParameter | Causality::Output | Causality::Local, _) => {
                 Some(Initial::Calculated)
             }
