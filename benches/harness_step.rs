@@ -8,9 +8,9 @@ mod common;
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use prrr::harness::{Fmu, Instance, Logging};
+use prrr::harness::{Fmu, FmuInstance, Logging};
 
-fn initialized(fmu: &Fmu) -> Instance {
+fn initialized(fmu: &Fmu) -> FmuInstance {
     let mut instance = fmu.instantiate("bench", Logging::Off).unwrap();
     instance.setup_experiment(0.0, None, None).unwrap();
     instance.enter_initialization_mode().unwrap();

@@ -11,7 +11,7 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use prrr::harness::{Fmu, Instance, Logging};
+use prrr::harness::{Fmu, FmuInstance, Logging};
 use prrr::models::drive::vr as drive_vr;
 use prrr::models::manipulator::variables::vr;
 use prrr::system::robot::DRIVE_INTERNAL_STEP;
@@ -70,7 +70,7 @@ fn bench_drive(c: &mut Criterion, version: &str, fmu: &Fmu) {
 }
 
 /// A drive with the system run's internal step.
-fn initialized_drive(fmu: &Fmu) -> Instance {
+fn initialized_drive(fmu: &Fmu) -> FmuInstance {
     let mut d = fmu.instantiate("bench", Logging::Off).unwrap();
     d.set_real(&[drive_vr::INTERNAL_STEP], &[DRIVE_INTERNAL_STEP])
         .unwrap();
@@ -80,7 +80,7 @@ fn initialized_drive(fmu: &Fmu) -> Instance {
     d
 }
 
-fn initialized(fmu: &Fmu, operating_mode: i32) -> Instance {
+fn initialized(fmu: &Fmu, operating_mode: i32) -> FmuInstance {
     let mut m = fmu.instantiate("bench", Logging::Off).unwrap();
     m.set_integer(&[vr::OPERATING_MODE], &[operating_mode])
         .unwrap();

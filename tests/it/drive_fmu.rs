@@ -3,14 +3,14 @@
 use crate::harness_common as common;
 
 use prrr::harness::simulation::{simulate, SimulationOptions};
-use prrr::harness::{FmiVersion, Fmu, HarnessError, Instance, Logging, Status, Value};
+use prrr::harness::{FmiVersion, Fmu, FmuInstance, HarnessError, Logging, Status, Value};
 
 fn both() -> [Fmu; 2] {
     let (fmi2, fmi3) = common::drive_fmus();
     [Fmu::open(fmi2).unwrap(), Fmu::open(fmi3).unwrap()]
 }
 
-fn initialized(fmu: &Fmu, name: &str, set: &[(&str, f64)]) -> Instance {
+fn initialized(fmu: &Fmu, name: &str, set: &[(&str, f64)]) -> FmuInstance {
     let mut drive = fmu.instantiate(name, Logging::Off).unwrap();
     for (variable, value) in set {
         drive.set_real_by_name(variable, *value).unwrap();
@@ -27,7 +27,7 @@ fn both_versions_describe_the_same_interface() {
     let (a, b) = (fmi2.model_description(), fmi3.model_description());
     assert_eq!(
         (a.fmi_version, b.fmi_version),
-        (FmiVersion::V2, FmiVersion::V3)
+        (FmiVersion::Fmi2, FmiVersion::Fmi3)
     );
     for md in [a, b] {
         let cs = md.co_simulation.as_ref().unwrap();

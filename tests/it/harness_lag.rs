@@ -2,11 +2,11 @@
 
 use crate::harness_common as common;
 
-use prrr::harness::{Fmu, HarnessError, Instance, Logging, Status, StepOutcome, Value};
+use prrr::harness::{Fmu, FmuInstance, HarnessError, Logging, Status, StepOutcome, Value};
 
 const VERSIONS: [&str; 2] = ["fmi2", "fmi3"];
 
-fn initialized(version: &str, logging: Logging) -> Instance {
+fn initialized(version: &str, logging: Logging) -> FmuInstance {
     let fmu = Fmu::open(common::lag_fmu(version)).unwrap();
     let mut instance = fmu.instantiate("lag1", logging).unwrap();
     instance.setup_experiment(0.0, Some(2.0), None).unwrap();
@@ -106,7 +106,7 @@ fn a_failing_step_is_an_error_with_the_formatted_message() {
         assert_eq!(all.len(), 2, "{version}: {all:?}");
         assert_eq!(all[0].instance, "lag1");
         assert_eq!(all[0].category, "logStatusError");
-        assert_eq!(all[0].status, Status::Error);
+        assert_eq!(all[0].status, Ok(Status::Error));
     }
 }
 
@@ -118,7 +118,7 @@ fn debug_logging_is_collected_when_on() {
         let log = lag.log();
         assert!(
             log.iter()
-                .any(|m| m.message == "step 1 to t = 0.25" && m.status == Status::Ok),
+                .any(|m| m.message == "step 1 to t = 0.25" && m.status == Ok(Status::Ok)),
             "{version}: {log:?}"
         );
         lag.set_debug_logging(false, &[]).unwrap();

@@ -5,7 +5,7 @@
 use crate::harness_common as common;
 use crate::manipulator_common::*;
 
-use prrr::harness::{Fmu, HarnessError, Instance, Logging, Status, Value, ValueType};
+use prrr::harness::{Fmu, FmuInstance, HarnessError, Logging, Status, Value, ValueType};
 use prrr::kinematics::{forward_kinematics, nonlinear_worst_case, Point, Pose};
 use prrr::models::manipulator::variables::vr;
 use rand::{Rng, SeedableRng};
@@ -13,7 +13,7 @@ use rand_chacha::ChaCha8Rng;
 
 const H: f64 = 1e-3;
 
-impl Read for Instance {
+impl Read for FmuInstance {
     fn real(&mut self, vr: u32) -> f64 {
         let mut x = [0.0];
         self.get_real(&[vr], &mut x).unwrap();
@@ -36,7 +36,7 @@ fn version(fmu: &Fmu) -> String {
 }
 
 /// An instance with `parameters` set before initialization, initialized at t = 0 (no stop time).
-fn initialized(fmu: &Fmu, name: &str, parameters: &[(&str, Value)]) -> Instance {
+fn initialized(fmu: &Fmu, name: &str, parameters: &[(&str, Value)]) -> FmuInstance {
     let mut m = fmu.instantiate(name, Logging::Off).unwrap();
     for (variable, value) in parameters {
         m.set(variable, value).unwrap();
@@ -47,25 +47,25 @@ fn initialized(fmu: &Fmu, name: &str, parameters: &[(&str, Value)]) -> Instance 
     m
 }
 
-fn follow(fmu: &Fmu, name: &str, more: &[(&str, Value)]) -> Instance {
+fn follow(fmu: &Fmu, name: &str, more: &[(&str, Value)]) -> FmuInstance {
     let mut parameters = vec![("operating_mode", Value::Integer(1))];
     parameters.extend(more.iter().cloned());
     initialized(fmu, name, &parameters)
 }
 
-fn outputs(m: &mut Instance) -> [f64; 18] {
+fn outputs(m: &mut FmuInstance) -> [f64; 18] {
     let mut out = [0.0; 18];
     m.get_real(&KINEMATIC_OUTPUTS, &mut out).unwrap();
     out
 }
 
-fn flag(m: &mut Instance, vr: u32) -> bool {
+fn flag(m: &mut FmuInstance, vr: u32) -> bool {
     let mut b = [false];
     m.get_boolean(&[vr], &mut b).unwrap();
     b[0]
 }
 
-fn command(m: &mut Instance, pose: &Pose, delta: f64) {
+fn command(m: &mut FmuInstance, pose: &Pose, delta: f64) {
     m.set_real(
         &[vr::X_REF, vr::Y_REF, vr::PHI_REF, vr::DELTA_CMD],
         &[pose.x, pose.y, pose.phi, delta],
@@ -82,7 +82,7 @@ enum Out {
 }
 
 /// Every output of the model description.
-fn all_outputs(fmu: &Fmu, m: &mut Instance) -> Vec<Out> {
+fn all_outputs(fmu: &Fmu, m: &mut FmuInstance) -> Vec<Out> {
     fmu.model_description()
         .output_variables()
         .map(|v| match v.value_type {
@@ -95,11 +95,11 @@ fn all_outputs(fmu: &Fmu, m: &mut Instance) -> Vec<Out> {
 }
 
 /// Messages with status Warning logged since the log held `mark` messages.
-fn warnings_since(m: &Instance, mark: usize) -> Vec<String> {
+fn warnings_since(m: &FmuInstance, mark: usize) -> Vec<String> {
     m.log()
         .into_iter()
         .skip(mark)
-        .filter(|l| l.status == Status::Warning)
+        .filter(|l| l.status == Ok(Status::Warning))
         .map(|l| l.message)
         .collect()
 }
@@ -252,7 +252,7 @@ fn trajectory_mode_outputs_do_not_depend_on_the_step_size() {
 /// every output after each step.
 fn run(
     fmu: &Fmu,
-    m: &mut Instance,
+    m: &mut FmuInstance,
     from: usize,
     to: usize,
     inputs: &dyn Fn(usize) -> Option<(Pose, f64, i32)>,
@@ -360,7 +360,7 @@ fn directional_derivatives_are_available_right_after_a_restore() {
         [vr::THETA[0], vr::PSI[1], vr::DELTA],
         [vr::X_REF, vr::DELTA_CMD],
     );
-    let derivative = |m: &mut Instance| {
+    let derivative = |m: &mut FmuInstance| {
         let mut d = [0.0; 3];
         m.directional_derivative(&unknowns, &knowns, &[1.0, 0.5], &mut d)
             .unwrap();
@@ -384,7 +384,7 @@ fn directional_derivatives_are_available_right_after_a_restore() {
 }
 
 /// Central difference of `unknowns` w.r.t. input `known` at its current value.
-fn central_difference(m: &mut Instance, unknowns: &[u32], known: u32, e: f64) -> Vec<f64> {
+fn central_difference(m: &mut FmuInstance, unknowns: &[u32], known: u32, e: f64) -> Vec<f64> {
     let x0 = m.real(known);
     let mut at = |x: f64| {
         m.set_real(&[known], &[x]).unwrap();
@@ -400,7 +400,7 @@ fn central_difference(m: &mut Instance, unknowns: &[u32], known: u32, e: f64) ->
         .collect()
 }
 
-fn assert_derivatives(m: &mut Instance, unknowns: &[u32], knowns: &[u32], what: &str) {
+fn assert_derivatives(m: &mut FmuInstance, unknowns: &[u32], knowns: &[u32], what: &str) {
     for &known in knowns {
         let mut analytic = vec![0.0; unknowns.len()];
         m.directional_derivative(unknowns, &[known], &[1.0], &mut analytic)
@@ -818,7 +818,7 @@ fn on_demand_outputs_equal_the_library_after_restores_and_measured_joint_changes
         let mut m = follow(&fmu, "on demand", &extra);
         let reference = Reference::read(&mut m);
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let nonlinear = |m: &mut Instance| [m.real(vr::NL_ERR_XY), m.real(vr::NL_ERR_PHI)];
+        let nonlinear = |m: &mut FmuInstance| [m.real(vr::NL_ERR_XY), m.real(vr::NL_ERR_PHI)];
         for k in 0..200 {
             let what = format!("{} step {k}", version(&fmu));
             let (pose, delta) = reference.random_configuration(&mut rng);

@@ -18,7 +18,7 @@ fn fixture(version: &str) -> ModelDescription {
 #[test]
 fn fmi2_header_capabilities_and_experiment() {
     let md = fixture("fmi2");
-    assert_eq!(md.fmi_version, FmiVersion::V2);
+    assert_eq!(md.fmi_version, FmiVersion::Fmi2);
     assert_eq!(md.model_name, "lag");
     assert_eq!(md.instantiation_token, "0123456789abcdef");
     assert_eq!(
@@ -94,7 +94,7 @@ fn fmi2_model_structure_uses_one_based_indices() {
 #[test]
 fn fmi3_header_and_capabilities() {
     let md = fixture("fmi3");
-    assert_eq!(md.fmi_version, FmiVersion::V3);
+    assert_eq!(md.fmi_version, FmiVersion::Fmi3);
     assert_eq!(md.instantiation_token, "fedcba9876543210");
     let cs = md.co_simulation.as_ref().unwrap();
     assert!(cs.can_get_and_set_fmu_state && cs.can_serialize_fmu_state);

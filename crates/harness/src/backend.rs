@@ -1,5 +1,5 @@
-//! What an instance of either FMI version can do: the interface [`super::Instance`] dispatches to,
-//! and the status bookkeeping both versions share.
+//! What an instance of either FMI version can do: the interface [`super::FmuInstance`] dispatches
+//! to, and the status bookkeeping both versions share.
 
 use std::ffi::c_void;
 use std::sync::Arc;
@@ -7,7 +7,7 @@ use std::sync::Arc;
 use super::error::{HarnessError, Result};
 use super::logger::LogSink;
 use super::model_description::{Value, ValueType};
-use super::status::Status;
+use prrr_fmi_vocabulary::{FmiVersion, Status, UnknownStatus};
 
 /// How a `doStep` ended when it did not fail.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,6 +46,7 @@ pub(crate) trait Backend: Send {
     fn get_value(&mut self, value_type: ValueType, vr: u32) -> Result<Value>;
     fn set_value(&mut self, value_type: ValueType, vr: u32, value: &Value) -> Result<()>;
 
+    /// `state` is NULL (a new state) or one this instance made and has not freed.
     fn get_state(&mut self, state: *mut c_void) -> Result<*mut c_void>;
     fn set_state(&mut self, state: *mut c_void) -> Result<()>;
     fn free_state(&mut self, state: *mut c_void) -> Result<()>;
@@ -62,17 +63,25 @@ pub(crate) trait Backend: Send {
     fn sink(&self) -> &Arc<LogSink>;
 }
 
+/// A raw status, read: one of the five, or a number that is none of them.
+pub(crate) type Decoded = std::result::Result<Status, UnknownStatus>;
+
 /// Turns raw statuses into `Result`s with the messages logged during the call, and remembers a
-/// Fatal so that no further call reaches the FMU.
+/// Fatal (or a status the standard does not define) so that no further call reaches the FMU.
 #[derive(Debug)]
 pub(crate) struct CallGuard {
     pub sink: Arc<LogSink>,
+    version: FmiVersion,
     pub fatal: bool,
 }
 
 impl CallGuard {
-    pub fn new(sink: Arc<LogSink>) -> Self {
-        Self { sink, fatal: false }
+    pub fn new(sink: Arc<LogSink>, version: FmiVersion) -> Self {
+        Self {
+            sink,
+            version,
+            fatal: false,
+        }
     }
 
     /// Before a call: refuses after Fatal, else returns the log mark for [`Self::finish`].
@@ -85,11 +94,11 @@ impl CallGuard {
         }
     }
 
-    /// Classifies a raw status; remembers Fatal.
+    /// Reads a raw status of this guard's version; remembers Fatal.
     #[inline]
-    pub fn status(&mut self, raw: u32) -> Status {
-        let status = Status::from_raw(raw);
-        if status.is_fatal() {
+    pub fn status(&mut self, raw: u32) -> Decoded {
+        let status = Status::from_raw(self.version, raw);
+        if status.map_or_else(UnknownStatus::is_fatal, |s| s == Status::Fatal) {
             self.fatal = true;
         }
         status
@@ -98,19 +107,25 @@ impl CallGuard {
     /// After a call: OK and Warning succeed, anything else is an error with the call's messages.
     #[inline]
     pub fn finish(&mut self, function: &'static str, raw: u32, mark: usize) -> Result<()> {
-        let status = self.status(raw);
-        if status.is_success() {
-            Ok(())
-        } else {
-            Err(self.error(function, status, mark))
+        match self.status(raw) {
+            Ok(status) if status.is_success() => Ok(()),
+            other => Err(self.error(function, other, mark)),
         }
     }
 
-    pub fn error(&self, function: &'static str, status: Status, mark: usize) -> HarnessError {
-        HarnessError::Status {
-            function,
-            status,
-            log: self.sink.since(mark),
+    pub fn error(&self, function: &'static str, status: Decoded, mark: usize) -> HarnessError {
+        let log = self.sink.since(mark);
+        match status {
+            Ok(status) => HarnessError::Status {
+                function,
+                status,
+                log,
+            },
+            Err(status) => HarnessError::UnknownStatus {
+                function,
+                status,
+                log,
+            },
         }
     }
 }

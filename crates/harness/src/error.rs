@@ -2,8 +2,9 @@
 
 use std::path::PathBuf;
 
+use prrr_fmi_vocabulary::{Status, UnknownStatus};
+
 use super::logger::LogMessage;
-use super::status::Status;
 
 /// Result of every fallible harness operation.
 pub type Result<T, E = HarnessError> = std::result::Result<T, E>;
@@ -69,6 +70,15 @@ pub enum HarnessError {
     Status {
         function: &'static str,
         status: Status,
+        log: Vec<LogMessage>,
+    },
+
+    /// The FMU returned a number that is no status of its version (or FMI 2's Pending, which the
+    /// harness never asks for); all but Pending make the instance unusable, as Fatal does.
+    #[error("{function} returned {status}{}", format_log(.log))]
+    UnknownStatus {
+        function: &'static str,
+        status: UnknownStatus,
         log: Vec<LogMessage>,
     },
 

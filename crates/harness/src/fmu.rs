@@ -7,13 +7,19 @@ use std::sync::Arc;
 use tempfile::TempDir;
 
 use super::error::{HarnessError, Result};
-use super::instance::Instance;
+use prrr_fmi_vocabulary::FmiVersion;
+
+use super::backend::Backend;
+use super::fmi2::Fmi2;
+use super::fmi3::Fmi3;
+use super::instance::FmuInstance;
 use super::logger::LogSink;
-use super::model_description::{FmiVersion, ModelDescription, ScalarVariable};
-use super::{archive, fmi2, fmi3, library};
+use super::model_description::{ModelDescription, ScalarVariable};
+use super::session::{Api, Session};
+use super::{archive, library};
 
 /// How much an instance logs and where the messages go. Messages are always collected (see
-/// [`Instance::log`]); errors are logged by a well-behaved FMU whatever is chosen here.
+/// [`FmuInstance::log`]); errors are logged by a well-behaved FMU whatever is chosen here.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Logging {
     /// `loggingOn = false`.
@@ -43,16 +49,17 @@ impl Shared {
     }
 }
 
+/// The loaded library, with the functions of its version.
 #[derive(Clone)]
-enum Api {
-    V2(Arc<fmi2::Api>),
-    V3(Arc<fmi3::Api>),
+enum Loaded {
+    Fmi2(Arc<Api<Fmi2>>),
+    Fmi3(Arc<Api<Fmi3>>),
 }
 
 /// A loaded co-simulation FMU, ready to instantiate (any number of times).
 pub struct Fmu {
     shared: Arc<Shared>,
-    api: Api,
+    library: Loaded,
 }
 
 impl std::fmt::Debug for Fmu {
@@ -91,9 +98,9 @@ impl Fmu {
             .join(binary_path(description.fmi_version))
             .join(format!("{}.so", co_simulation.model_identifier));
         let library = library::open(&binary)?;
-        let api = match description.fmi_version {
-            FmiVersion::V2 => Api::V2(Arc::new(fmi2::Api::load(library)?)),
-            FmiVersion::V3 => Api::V3(Arc::new(fmi3::Api::load(library)?)),
+        let library = match description.fmi_version {
+            FmiVersion::Fmi2 => Loaded::Fmi2(Arc::new(Api::load(library)?)),
+            FmiVersion::Fmi3 => Loaded::Fmi3(Arc::new(Api::load(library)?)),
         };
         let names = description
             .variables
@@ -108,7 +115,7 @@ impl Fmu {
                 names,
                 _unpacked: unpacked,
             }),
-            api,
+            library,
         })
     }
 
@@ -128,7 +135,7 @@ impl Fmu {
 
     /// Creates a co-simulation instance. A NULL from the FMU becomes an error carrying what the
     /// FMU logged about it.
-    pub fn instantiate(&self, name: &str, logging: Logging) -> Result<Instance> {
+    pub fn instantiate(&self, name: &str, logging: Logging) -> Result<FmuInstance> {
         let capabilities = self
             .shared
             .description
@@ -139,31 +146,25 @@ impl Fmu {
         let logging_on = logging != Logging::Off;
         let token = &self.shared.description.instantiation_token;
         let resources = self.shared.directory.join("resources");
-        let backend: Box<dyn super::backend::Backend> = match &self.api {
-            Api::V2(api) => Box::new(fmi2::Instance::new(
+        let backend: Box<dyn Backend> = match &self.library {
+            Loaded::Fmi2(api) => Box::new(Session::new(
                 api.clone(),
                 name,
                 token,
-                &fmi2::file_uri(&resources),
+                &resources,
                 logging_on,
                 sink,
             )?),
-            Api::V3(api) => {
-                // FMI 3 wants a plain path with a trailing separator, or NULL without resources.
-                let path = resources
-                    .is_dir()
-                    .then(|| format!("{}/", resources.to_string_lossy()));
-                Box::new(fmi3::Instance::new(
-                    api.clone(),
-                    name,
-                    token,
-                    path.as_deref(),
-                    logging_on,
-                    sink,
-                )?)
-            }
+            Loaded::Fmi3(api) => Box::new(Session::new(
+                api.clone(),
+                name,
+                token,
+                &resources,
+                logging_on,
+                sink,
+            )?),
         };
-        Ok(Instance::new(
+        Ok(FmuInstance::new(
             name,
             backend,
             capabilities,
@@ -175,7 +176,7 @@ impl Fmu {
 /// The binaries folder of this platform, per FMI version.
 pub fn binary_path(version: FmiVersion) -> &'static str {
     match version {
-        FmiVersion::V2 => "binaries/linux64",
-        FmiVersion::V3 => "binaries/x86_64-linux",
+        FmiVersion::Fmi2 => "binaries/linux64",
+        FmiVersion::Fmi3 => "binaries/x86_64-linux",
     }
 }

@@ -11,17 +11,17 @@ use super::logger::{LogMessage, LogSink};
 use super::model_description::{CoSimulation, ModelDescription, ScalarVariable, Value, ValueType};
 
 /// A saved FMU state, usable only with the instance that made it. Freed by
-/// [`Instance::free_state`] or, at the latest, when the instance drops.
+/// [`FmuInstance::free_state`] or, at the latest, when the instance drops.
 #[derive(Debug)]
 pub struct FmuState {
     owner: u64,
     pointer: *mut c_void,
 }
 
-/// One co-simulation instance of an FMU (FMI 2 or 3). Every FMU status other than OK/Warning
+/// One co-simulation instance of an imported FMU (FMI 2 or 3), as the importer uses it. Every FMU status other than OK/Warning
 /// becomes an error carrying the messages logged during the call; after a Fatal no further call
 /// reaches the FMU. Dropping it frees the FMU states it made and the instance.
-pub struct Instance {
+pub struct FmuInstance {
     // Field order matters: the backend (the FMU instance) drops before the shared files.
     backend: Box<dyn Backend>,
     id: u64,
@@ -33,7 +33,7 @@ pub struct Instance {
 
 // SAFETY: the backend is `Send` (FMI allows moving an instance between threads); the state
 // pointers are only handed back to that same instance.
-unsafe impl Send for Instance {}
+unsafe impl Send for FmuInstance {}
 
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
@@ -47,7 +47,7 @@ fn check_lengths(what: &str, references: usize, values: usize) -> Result<()> {
     }
 }
 
-impl Instance {
+impl FmuInstance {
     pub(crate) fn new(
         name: &str,
         backend: Box<dyn Backend>,
@@ -339,7 +339,7 @@ impl Instance {
     }
 }
 
-impl Drop for Instance {
+impl Drop for FmuInstance {
     fn drop(&mut self) {
         for pointer in std::mem::take(&mut self.states) {
             // Errors cannot be reported from drop; the FMU has logged them.

@@ -13,9 +13,11 @@
 //! ```
 //!
 //! Layers, each in its own module: [`archive`] unpacks safely, [`model_description`] reads the
-//! XML into typed values, `library` resolves the functions once, `fmi2` / `fmi3` wrap each
-//! version's calls (every `unsafe` block of the importer lives there), [`Instance`] is the
-//! version-neutral safe API, and [`simulation`] steps an instance from start to stop.
+//! XML into typed values, `library` resolves the functions once, `session` makes the calls both
+//! FMI versions share and `fmi2` / `fmi3` the ones each does its own way (every `unsafe` block
+//! of the importer lives in these three), [`FmuInstance`] is the version-neutral safe API, and
+//! [`simulation`] steps an instance from start to stop. The words both FMI versions and both
+//! sides of the ABI share ([`Status`], [`Causality`], …) come from `prrr-fmi-vocabulary`.
 //! [`system`] describes a system of connected FMUs, which [`master`] co-simulates and [`ssp`]
 //! writes as an SSP archive.
 
@@ -30,17 +32,15 @@ mod library;
 pub mod logger;
 pub mod master;
 pub mod model_description;
+mod session;
 pub mod simulation;
 pub mod ssp;
-pub mod status;
 pub mod system;
 
 pub use backend::StepOutcome;
 pub use error::{HarnessError, Result};
 pub use fmu::{binary_path, Fmu, Logging};
-pub use instance::{FmuState, Instance};
+pub use instance::{FmuInstance, FmuState};
 pub use logger::{LogMessage, LogSink, RETAINED_MESSAGES};
-pub use model_description::{
-    Causality, FmiVersion, Initial, ModelDescription, ScalarVariable, Value, ValueType, Variability,
-};
-pub use status::Status;
+pub use model_description::{ModelDescription, ScalarVariable, Value, ValueError, ValueType};
+pub use prrr_fmi_vocabulary::{Causality, FmiVersion, Initial, Status, UnknownStatus, Variability};

@@ -38,14 +38,12 @@ pub fn open(path: &Path) -> Result<Library> {
 
 /// Resolves a function the harness cannot work without.
 ///
-/// `T` must be the standard's type for `symbol` (a NUL-terminated name); the pointer is valid while
-/// `library` is loaded, which its owner guarantees by keeping both together.
-pub fn required<T: NullableFn>(library: &Library, symbol: &'static str) -> Result<FnOf<T>> {
-    debug_assert!(symbol.ends_with('\0'));
-    let name = symbol.trim_end_matches('\0');
+/// `T` must be the standard's type for `name`; the pointer is valid while `library` is loaded,
+/// which its owner guarantees by keeping both together.
+pub fn required<T: NullableFn>(library: &Library, name: &'static str) -> Result<FnOf<T>> {
     // SAFETY: `T` is the function type the FMI standard declares for this symbol (the caller
     // pairs each name with its fmi-sys `…TYPE`), so reading the symbol as `T` is sound.
-    let symbol = unsafe { library.get::<T>(symbol.as_bytes()) }.map_err(|source| {
+    let symbol = unsafe { library.get::<T>(name.as_bytes()) }.map_err(|source| {
         HarnessError::MissingSymbol {
             symbol: name,
             source,
@@ -58,6 +56,6 @@ pub fn required<T: NullableFn>(library: &Library, symbol: &'static str) -> Resul
 }
 
 /// Resolves a function that only some capabilities need; `None` if absent.
-pub fn optional<T: NullableFn>(library: &Library, symbol: &'static str) -> Option<FnOf<T>> {
-    required::<T>(library, symbol).ok()
+pub fn optional<T: NullableFn>(library: &Library, name: &'static str) -> Option<FnOf<T>> {
+    required::<T>(library, name).ok()
 }

@@ -10,7 +10,7 @@ use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
-use super::status::Status;
+use prrr_fmi_vocabulary::{Status, UnknownStatus};
 
 /// How many messages an instance keeps; older ones are dropped (a chatty FMU in a long run must
 /// not grow memory without bound).
@@ -20,17 +20,22 @@ pub const RETAINED_MESSAGES: usize = 10_000;
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogMessage {
     pub instance: String,
-    pub status: Status,
+    /// The status the FMU logged with, or the number it passed if that is no status.
+    pub status: Result<Status, UnknownStatus>,
     pub category: String,
     pub message: String,
 }
 
 impl fmt::Display for LogMessage {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let status: &dyn fmt::Display = match &self.status {
+            Ok(status) => status,
+            Err(unknown) => unknown,
+        };
         write!(
             f,
             "[{}] {} {}: {}",
-            self.instance, self.status, self.category, self.message
+            self.instance, status, self.category, self.message
         )
     }
 }
@@ -164,7 +169,7 @@ unsafe extern "C" fn forward_fmi2(
             unsafe { (owned(instance_name), owned(category), owned(message)) };
         environment.sink.push(LogMessage {
             instance,
-            status: Status::from_raw(status),
+            status: Status::from_fmi2(status),
             category,
             message,
         });
@@ -189,7 +194,7 @@ pub(crate) unsafe extern "C" fn fmi3_log(
         let (category, message) = unsafe { (owned(category), owned(message)) };
         environment.sink.push(LogMessage {
             instance: environment.sink.instance.clone(),
-            status: Status::from_raw(status),
+            status: Status::from_fmi3(status),
             category,
             message,
         });

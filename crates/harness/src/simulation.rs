@@ -11,7 +11,7 @@ use std::io::Write;
 use super::backend::StepOutcome;
 use super::error::{HarnessError, Result};
 use super::fmu::{Fmu, Logging};
-use super::instance::Instance;
+use super::instance::FmuInstance;
 use super::logger::LogMessage;
 use super::model_description::{ScalarVariable, Value, ValueType};
 
@@ -260,14 +260,14 @@ impl Recorder {
     }
 
     /// Appends one row of `width` values to `values`.
-    fn record(&mut self, instance: &mut Instance, values: &mut Vec<f64>) -> Result<()> {
+    fn record(&mut self, instance: &mut FmuInstance, values: &mut Vec<f64>) -> Result<()> {
         let row = values.len();
         values.resize(row + self.width, 0.0);
         self.read(instance, &mut values[row..])
     }
 
     /// Writes this recorder's columns of `row`; booleans as 0/1.
-    pub fn read(&mut self, instance: &mut Instance, row: &mut [f64]) -> Result<()> {
+    pub fn read(&mut self, instance: &mut FmuInstance, row: &mut [f64]) -> Result<()> {
         if !self.real.0.is_empty() {
             instance.get_real(&self.real.0, &mut self.real.2)?;
             for (&c, &v) in self.real.1.iter().zip(&self.real.2) {

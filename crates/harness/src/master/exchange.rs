@@ -16,7 +16,7 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::Result;
-use crate::instance::Instance;
+use crate::instance::FmuInstance;
 use crate::system::System;
 
 /// One component's connections: the outputs it publishes and the inputs it applies.
@@ -61,7 +61,7 @@ impl Bank<'_> {
 
 impl Links {
     /// Reads the connected outputs of `instance` into their slots of `bank`.
-    pub fn publish(&mut self, instance: &mut Instance, bank: Bank<'_>) -> Result<()> {
+    pub fn publish(&mut self, instance: &mut FmuInstance, bank: Bank<'_>) -> Result<()> {
         if self.outputs.is_empty() {
             return Ok(());
         }
@@ -74,7 +74,7 @@ impl Links {
 
     /// Sets the connected inputs of `instance` from `bank` if any differs from what it has;
     /// returns whether it set them.
-    pub fn apply(&mut self, instance: &mut Instance, bank: Bank<'_>) -> Result<bool> {
+    pub fn apply(&mut self, instance: &mut FmuInstance, bank: Bank<'_>) -> Result<bool> {
         if self.inputs.is_empty() {
             return Ok(false);
         }
@@ -183,19 +183,19 @@ impl Exchange {
     }
 
     /// Publishes component `c`'s outputs into the bank of `parity`.
-    pub fn publish(&mut self, c: usize, instances: &mut [Instance], parity: u64) -> Result<()> {
+    pub fn publish(&mut self, c: usize, instances: &mut [FmuInstance], parity: u64) -> Result<()> {
         let (links, banks) = self.parts();
         links[c].publish(&mut instances[c], banks.of(parity))
     }
 
     /// Applies component `c`'s inputs from the bank of `parity`.
-    pub fn apply(&mut self, c: usize, instances: &mut [Instance], parity: u64) -> Result<bool> {
+    pub fn apply(&mut self, c: usize, instances: &mut [FmuInstance], parity: u64) -> Result<bool> {
         let (links, banks) = self.parts();
         links[c].apply(&mut instances[c], banks.of(parity))
     }
 
     /// Refreshes component `c`'s inputs from the current outputs of its sources (Gauss–Seidel).
-    pub fn transfer_into(&mut self, c: usize, instances: &mut [Instance]) -> Result<bool> {
+    pub fn transfer_into(&mut self, c: usize, instances: &mut [FmuInstance]) -> Result<bool> {
         for k in 0..self.links[c].sources.len() {
             let source = self.links[c].sources[k];
             self.publish(source, instances, 0)?;
@@ -205,7 +205,7 @@ impl Exchange {
 
     /// Transfers every connection at once: all outputs are read before any input is set, so no
     /// value read depends on another set in the same transfer. Returns whether any input changed.
-    pub fn transfer_all(&mut self, instances: &mut [Instance]) -> Result<bool> {
+    pub fn transfer_all(&mut self, instances: &mut [FmuInstance]) -> Result<bool> {
         for c in 0..self.links.len() {
             self.publish(c, instances, 0)?;
         }

@@ -26,7 +26,7 @@ use crossbeam_utils::{Backoff, CachePadded};
 use super::exchange::{Bank, Banks, Links};
 use crate::backend::StepOutcome;
 use crate::error::{HarnessError, Result};
-use crate::instance::Instance;
+use crate::instance::FmuInstance;
 use crate::simulation::{Experiment, Recorder, Schedule};
 
 /// Steps the serial master runs first, timing each component, before the threads take over.
@@ -149,7 +149,7 @@ pub(super) trait Stepper {
 
 /// One component of the system as a thread sees it.
 pub(super) struct Member<'a> {
-    pub instance: &'a mut Instance,
+    pub instance: &'a mut FmuInstance,
     pub links: &'a mut Links,
     pub recorder: Option<&'a mut Recorder>,
 }

@@ -10,7 +10,7 @@ use super::parallel::{self, Member, Plan, CALIBRATION_STEPS};
 use crate::backend::StepOutcome;
 use crate::error::{HarnessError, Result};
 use crate::fmu::{Fmu, Logging};
-use crate::instance::Instance;
+use crate::instance::FmuInstance;
 use crate::logger::LogMessage;
 use crate::model_description::{ScalarVariable, ValueType};
 use crate::simulation::{Experiment, Recorder, Schedule, SimulationResult};
@@ -81,7 +81,7 @@ struct ComponentRecorder {
 /// A system being co-simulated, between communication points.
 pub struct Master {
     names: Vec<String>,
-    instances: Vec<Instance>,
+    instances: Vec<FmuInstance>,
     exchange: Exchange,
     coupling: Coupling,
     experiment: Experiment,
@@ -192,7 +192,7 @@ impl Master {
     }
 
     /// The component instance called `name`, e.g. to read a variable that is not recorded.
-    pub fn instance(&mut self, name: &str) -> Option<&mut Instance> {
+    pub fn instance(&mut self, name: &str) -> Option<&mut FmuInstance> {
         let i = self.names.iter().position(|n| n == name)?;
         Some(&mut self.instances[i])
     }
@@ -347,7 +347,7 @@ impl Master {
 
     /// Everything the components logged so far.
     pub fn log(&self) -> Vec<LogMessage> {
-        self.instances.iter().flat_map(Instance::log).collect()
+        self.instances.iter().flat_map(FmuInstance::log).collect()
     }
 }
 

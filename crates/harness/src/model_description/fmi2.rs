@@ -75,7 +75,7 @@ pub fn parse(root: &Element, version: &str) -> Parsed<ModelDescription> {
     let outputs = unknowns("Outputs")?;
     let initial_unknowns = unknowns("InitialUnknowns")?;
     Ok(ModelDescription {
-        fmi_version: FmiVersion::V2,
+        fmi_version: FmiVersion::Fmi2,
         fmi_version_string: version.to_owned(),
         model_name: required(root, "modelName")?.to_owned(),
         instantiation_token: required(root, "guid")?.to_owned(),

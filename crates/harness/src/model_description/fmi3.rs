@@ -85,7 +85,7 @@ pub fn parse(root: &Element, version: &str) -> Parsed<ModelDescription> {
     let outputs = unknowns("Output")?;
     let initial_unknowns = unknowns("InitialUnknown")?;
     Ok(ModelDescription {
-        fmi_version: FmiVersion::V3,
+        fmi_version: FmiVersion::Fmi3,
         fmi_version_string: version.to_owned(),
         model_name: read::required(root, "modelName")?.to_owned(),
         instantiation_token: read::required(root, "instantiationToken")?.to_owned(),

@@ -13,14 +13,9 @@ mod xml_tree;
 
 use std::path::Path;
 
-use super::error::{HarnessError, Result};
+pub use prrr_fmi_vocabulary::{Causality, FmiVersion, Initial, Variability};
 
-/// The FMI major version of a model description.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FmiVersion {
-    V2,
-    V3,
-}
+use super::error::{HarnessError, Result};
 
 /// The parsed `modelDescription.xml`.
 #[derive(Debug, Clone, PartialEq)]
@@ -167,6 +162,26 @@ impl ValueType {
     }
 }
 
+/// Why a text is not a value of a type.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ValueError {
+    #[error("{0:?} is not a number")]
+    NotNumber(String),
+    #[error("{0:?} is not an integer")]
+    NotInteger(String),
+    #[error("{value} is out of range for {type_name}")]
+    OutOfRange {
+        value: i128,
+        type_name: &'static str,
+    },
+    #[error("{0} does not fit in a 64-bit signed integer")]
+    TooLarge(i128),
+    #[error("{0:?} is not a boolean (true/false/1/0)")]
+    NotBoolean(String),
+    #[error("values of type {0} are not supported")]
+    Unsupported(&'static str),
+}
+
 /// A typed scalar value: a start value, min/max, or a value read from or written to an FMU.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {
@@ -178,18 +193,21 @@ pub enum Value {
 
 impl Value {
     /// Parses `text` as a value of `value_type` (XML schema lexical forms).
-    pub fn parse(value_type: ValueType, text: &str) -> std::result::Result<Value, String> {
+    pub fn parse(value_type: ValueType, text: &str) -> std::result::Result<Value, ValueError> {
         let text = text.trim();
-        let integer = |min: i128, max: i128| -> std::result::Result<Value, String> {
+        let integer = |min: i128, max: i128| -> std::result::Result<Value, ValueError> {
             let v: i128 = text
                 .parse()
-                .map_err(|_| format!("{text:?} is not an integer"))?;
+                .map_err(|_| ValueError::NotInteger(text.to_owned()))?;
             if v < min || v > max {
-                return Err(format!("{v} is out of range for {}", value_type.name()));
+                return Err(ValueError::OutOfRange {
+                    value: v,
+                    type_name: value_type.name(),
+                });
             }
             i64::try_from(v)
                 .map(Value::Integer)
-                .map_err(|_| format!("{v} does not fit in a 64-bit signed integer"))
+                .map_err(|_| ValueError::TooLarge(v))
         };
         match value_type {
             ValueType::Float64 | ValueType::Float32 => read::float(text).map(Value::Real),
@@ -204,13 +222,10 @@ impl Value {
             ValueType::Boolean => match text {
                 "true" | "1" => Ok(Value::Boolean(true)),
                 "false" | "0" => Ok(Value::Boolean(false)),
-                _ => Err(format!("{text:?} is not a boolean (true/false/1/0)")),
+                _ => Err(ValueError::NotBoolean(text.to_owned())),
             },
             ValueType::String => Ok(Value::String(text.to_owned())),
-            ValueType::Binary | ValueType::Clock => Err(format!(
-                "values of type {} are not supported",
-                value_type.name()
-            )),
+            ValueType::Binary | ValueType::Clock => Err(ValueError::Unsupported(value_type.name())),
         }
     }
 
@@ -234,34 +249,6 @@ impl std::fmt::Display for Value {
             Value::String(v) => f.write_str(v),
         }
     }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-    /// FMI 3 only.
-    StructuralParameter,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
 }
 
 /// One scalar variable of `<ModelVariables>`.
@@ -329,10 +316,13 @@ impl ModelDescription {
 }
 
 /// A parse failure before the file's path is known.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ParseError {
+    #[error("malformed XML: {0}")]
     Xml(String),
+    #[error("invalid model description: {0}")]
     Invalid(String),
+    #[error("unsupported fmiVersion {0:?}")]
     UnsupportedVersion(String),
 }
 
@@ -346,15 +336,3 @@ impl ParseError {
         }
     }
 }
-
-impl std::fmt::Display for ParseError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            ParseError::Xml(m) => write!(f, "malformed XML: {m}"),
-            ParseError::Invalid(m) => write!(f, "invalid model description: {m}"),
-            ParseError::UnsupportedVersion(v) => write!(f, "unsupported fmiVersion {v:?}"),
-        }
-    }
-}
-
-impl std::error::Error for ParseError {}

@@ -4,7 +4,7 @@
 use super::xml_tree::Element;
 use super::{
     BaseUnit, Causality, CoSimulation, DefaultExperiment, DisplayUnit, Initial, ParseError,
-    ScalarVariable, TypeDefinition, UnitDefinition, Value, ValueType, Variability,
+    ScalarVariable, TypeDefinition, UnitDefinition, Value, ValueError, ValueType, Variability,
 };
 
 pub type Parsed<T> = Result<T, ParseError>;
@@ -32,12 +32,12 @@ pub fn optional_string(element: &Element, attribute: &str) -> Option<String> {
 }
 
 /// An `xs:double`: Rust's float syntax plus the schema's `INF`, `-INF` and `NaN`.
-pub fn float(text: &str) -> Result<f64, String> {
+pub fn float(text: &str) -> Result<f64, ValueError> {
     match text.trim() {
         "INF" | "+INF" => Ok(f64::INFINITY),
         "-INF" => Ok(f64::NEG_INFINITY),
         "NaN" => Ok(f64::NAN),
-        t => t.parse().map_err(|_| format!("{t:?} is not a number")),
+        t => t.parse().map_err(|_| ValueError::NotNumber(t.to_owned())),
     }
 }
 
@@ -102,41 +102,30 @@ pub fn optional_value(
 }
 
 fn causality(element: &Element) -> Parsed<Causality> {
-    Ok(match element.attribute("causality").unwrap_or("local") {
-        "parameter" => Causality::Parameter,
-        "calculatedParameter" => Causality::CalculatedParameter,
-        "input" => Causality::Input,
-        "output" => Causality::Output,
-        "local" => Causality::Local,
-        "independent" => Causality::Independent,
-        "structuralParameter" => Causality::StructuralParameter,
-        other => return Err(invalid(element, format!("unknown causality {other:?}"))),
-    })
+    let text = element.attribute("causality").unwrap_or("local");
+    Causality::from_attribute(text)
+        .ok_or_else(|| invalid(element, format!("unknown causality {text:?}")))
 }
 
 fn variability(element: &Element, value_type: ValueType) -> Parsed<Variability> {
     let default = match value_type {
-        ValueType::Float64 | ValueType::Float32 => "continuous",
-        _ => "discrete",
+        ValueType::Float64 | ValueType::Float32 => Variability::Continuous,
+        _ => Variability::Discrete,
     };
-    Ok(match element.attribute("variability").unwrap_or(default) {
-        "constant" => Variability::Constant,
-        "fixed" => Variability::Fixed,
-        "tunable" => Variability::Tunable,
-        "discrete" => Variability::Discrete,
-        "continuous" => Variability::Continuous,
-        other => return Err(invalid(element, format!("unknown variability {other:?}"))),
-    })
+    element
+        .attribute("variability")
+        .map_or(Ok(default), |text| {
+            Variability::from_attribute(text)
+                .ok_or_else(|| invalid(element, format!("unknown variability {text:?}")))
+        })
 }
 
 fn initial(element: &Element) -> Parsed<Option<Initial>> {
     element
         .attribute("initial")
-        .map(|text| match text {
-            "exact" => Ok(Initial::Exact),
-            "approx" => Ok(Initial::Approx),
-            "calculated" => Ok(Initial::Calculated),
-            other => Err(invalid(element, format!("unknown initial {other:?}"))),
+        .map(|text| {
+            Initial::from_attribute(text)
+                .ok_or_else(|| invalid(element, format!("unknown initial {text:?}")))
         })
         .transpose()
 }
