@@ -87,7 +87,7 @@ impl Version for Fmi2 {
     type Keep = Box<sys::fmi2CallbackFunctions>;
 
     fn load(l: &Library) -> Result<(Common<Self>, Own)> {
-        let common = common_functions!(l, sys, fmi2, FMUstate, DeSerialize, Real, Integer);
+        // Instantiation first: a library that is no FMU fails on it.
         let own = Own {
             instantiate: function!(required, l, sys, fmi2Instantiate),
             setup_experiment: function!(required, l, sys, fmi2SetupExperiment),
@@ -96,6 +96,7 @@ impl Version for Fmi2 {
             get_real_status: function!(optional, l, sys, fmi2GetRealStatus),
             get_boolean_status: function!(optional, l, sys, fmi2GetBooleanStatus),
         };
+        let common = common_functions!(l, sys, fmi2, FMUstate, DeSerialize, Real, Integer);
         Ok((common, own))
     }
 

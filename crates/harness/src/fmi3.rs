@@ -54,7 +54,7 @@ impl Version for Fmi3 {
     type Keep = ();
 
     fn load(l: &Library) -> Result<(Common<Self>, Own)> {
-        let common = common_functions!(l, sys, fmi3, FMUState, Deserialize, Float64, Int32);
+        // Instantiation first: a library that is no FMU fails on it.
         let own = Own {
             instantiate: function!(required, l, sys, fmi3InstantiateCoSimulation),
             enter_initialization_mode: function!(required, l, sys, fmi3EnterInitializationMode),
@@ -68,6 +68,7 @@ impl Version for Fmi3 {
             int64: accessors!(optional, l, sys, fmi3 Int64),
             uint64: accessors!(optional, l, sys, fmi3 UInt64),
         };
+        let common = common_functions!(l, sys, fmi3, FMUState, Deserialize, Float64, Int32);
         Ok((common, own))
     }
 
