@@ -1,7 +1,8 @@
 //! One FMU instance, version-neutral: mode, values, the model, time keeping, every check on values
-//! and the FMU-state framing. The `fmi2` / `fmi3` layers translate C types, guard the call order
-//! with their allowed-state tables and call into this.
+//! and the FMU-state framing. The tables of [`crate::abi`] translate C types, guard the call order
+//! with their allowed-mode masks and call into this.
 
+use super::abi::handles::Handle;
 use super::access::set_refusal;
 use super::logger::Logger;
 use super::model::{Model, ModelContext, ModelError};
@@ -57,41 +58,68 @@ pub type ModeMask = u8;
 /// Relative tolerance for comparing communication points and the stop time.
 pub const TIME_TOLERANCE: f64 = 1e-9;
 
-/// Marker in every instance to catch foreign pointers passed as instance handles early.
-const INSTANCE_MAGIC: u64 = 0x7072_7272_5f66_6d69; // "prrr_fmi"
+/// A value type of the variable table, as get and set see it.
+pub trait Scalar: Copy {
+    const TYPE: VarType;
+    fn read(values: &Values, vr: ValueRef) -> Self;
+    fn write(values: &mut Values, vr: ValueRef, x: Self);
+    /// The value as a number for the finiteness and range checks (`None`: not a number).
+    fn as_number(self) -> Option<f64>;
+}
 
-/// A saved FMU state, handed to the importer as an opaque pointer.
-#[derive(Debug)]
-pub struct SavedState {
-    pub bytes: Vec<u8>,
+impl Scalar for f64 {
+    const TYPE: VarType = VarType::Float64;
+    fn read(values: &Values, vr: ValueRef) -> Self {
+        values.f64(vr)
+    }
+    fn write(values: &mut Values, vr: ValueRef, x: Self) {
+        values.set_f64(vr, x)
+    }
+    fn as_number(self) -> Option<f64> {
+        Some(self)
+    }
+}
+
+impl Scalar for i32 {
+    const TYPE: VarType = VarType::Int32;
+    fn read(values: &Values, vr: ValueRef) -> Self {
+        values.i32(vr)
+    }
+    fn write(values: &mut Values, vr: ValueRef, x: Self) {
+        values.set_i32(vr, x)
+    }
+    fn as_number(self) -> Option<f64> {
+        Some(f64::from(self))
+    }
+}
+
+impl Scalar for bool {
+    const TYPE: VarType = VarType::Boolean;
+    fn read(values: &Values, vr: ValueRef) -> Self {
+        values.bool(vr)
+    }
+    fn write(values: &mut Values, vr: ValueRef, x: Self) {
+        values.set_bool(vr, x)
+    }
+    fn as_number(self) -> Option<f64> {
+        None
+    }
 }
 
 /// One instance of one model.
 pub struct Instance {
-    magic: u64,
-    pub prepared: &'static Prepared,
-    pub ctx: ModelContext,
-    pub log: Logger,
-    pub mode: Mode,
+    prepared: &'static Prepared,
+    ctx: ModelContext,
+    log: Logger,
+    mode: Mode,
     model: Box<dyn Model>,
     values: Values,
     /// Inputs or tunables were set since outputs were last computed.
     dirty: bool,
     start_time: f64,
     stop_time: Option<f64>,
-    /// FMU states handed out and not yet freed; only these pointers are ever dereferenced.
-    saved: Vec<*mut SavedState>,
-}
-
-impl Drop for Instance {
-    fn drop(&mut self) {
-        self.magic = 0;
-        for p in self.saved.drain(..) {
-            // SAFETY: every pointer in `saved` came from Box::into_raw and was not freed (freeing
-            // removes it from the list), so it is reclaimed exactly once here.
-            drop(unsafe { Box::from_raw(p) });
-        }
-    }
+    /// FMU states handed out and not yet freed, by handle.
+    states: Vec<(Handle, Vec<u8>)>,
 }
 
 impl Instance {
@@ -106,7 +134,6 @@ impl Instance {
             Err(why) => return Err((why, log)),
         };
         Ok(Instance {
-            magic: INSTANCE_MAGIC,
             prepared,
             ctx,
             log,
@@ -116,17 +143,31 @@ impl Instance {
             dirty: true,
             start_time: 0.0,
             stop_time: None,
-            saved: Vec::new(),
+            states: Vec::new(),
         })
-    }
-
-    /// Whether this looks like a live instance (best effort against foreign handles).
-    pub fn is_valid(&self) -> bool {
-        self.magic == INSTANCE_MAGIC
     }
 
     pub fn values(&self) -> &Values {
         &self.values
+    }
+
+    /// The model this is an instance of.
+    pub fn prepared(&self) -> &'static Prepared {
+        self.prepared
+    }
+
+    /// The logger (categories are switched through a shared reference).
+    pub fn log(&self) -> &Logger {
+        &self.log
+    }
+
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// After a panic inside a call: only `freeInstance` is allowed from now on.
+    pub(crate) fn set_fatal(&mut self) {
+        self.mode = Mode::Fatal;
     }
 
     /// Back to the state right after instantiation (start values, new model state).
@@ -345,15 +386,17 @@ impl Instance {
         Ok(())
     }
 
-    /// Reads `vrs` into `out` (same length); `read` maps a checked variable to its value.
-    fn get<T>(
+    /// Reads the values of `vrs` (of type `T`) and hands each to `store` with its slot of `out`
+    /// (same length). A Float64 value that is not finite (an on-demand output whose arithmetic
+    /// overflowed) fails the call with Error instead of reaching the importer with OK.
+    pub fn get_as<T: Scalar, W>(
         &mut self,
         function: &str,
-        ty: VarType,
         vrs: &[ValueRef],
-        out: &mut [T],
-        read: impl Fn(&Values, ValueRef) -> T,
+        out: &mut [W],
+        store: impl Fn(&mut W, T),
     ) -> Status {
+        let ty = T::TYPE;
         if let Err(s) = self.refresh(function) {
             return s;
         }
@@ -370,31 +413,28 @@ impl Instance {
         }
         self.model
             .complete_outputs(&mut self.values, Some(vrs), &self.log);
-        for (o, vr) in out.iter_mut().zip(vrs) {
-            *o = read(&self.values, *vr);
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            let x = T::read(&self.values, vr);
+            if let Some(n) = x.as_number().filter(|n| !n.is_finite()) {
+                let v = self.prepared_variable(vr);
+                return self.non_finite(function, v, n);
+            }
+            store(o, x);
         }
         Status::Ok
     }
 
-    /// Reads Float64 values; a value that is not finite (an on-demand output whose arithmetic
-    /// overflowed) fails the call with Error instead of reaching the importer with OK.
+    /// Reads Float64 values (see [`Instance::get_as`]).
     pub fn get_f64(&mut self, function: &str, vrs: &[ValueRef], out: &mut [f64]) -> Status {
-        let status = self.get(function, VarType::Float64, vrs, out, Values::f64);
-        if status == Status::Ok {
-            if let Some(k) = out.iter().position(|x| !x.is_finite()) {
-                let v = self.prepared_variable(vrs[k]);
-                return self.non_finite(function, v, out[k]);
-            }
-        }
-        status
+        self.get_as(function, vrs, out, |o, x| *o = x)
     }
 
     pub fn get_i32(&mut self, function: &str, vrs: &[ValueRef], out: &mut [i32]) -> Status {
-        self.get(function, VarType::Int32, vrs, out, Values::i32)
+        self.get_as(function, vrs, out, |o, x| *o = x)
     }
 
     pub fn get_bool(&mut self, function: &str, vrs: &[ValueRef], out: &mut [bool]) -> Status {
-        self.get(function, VarType::Boolean, vrs, out, Values::bool)
+        self.get_as(function, vrs, out, |o, x| *o = x)
     }
 
     /// For types no model variable has (String, Binary, …): `n = 0` is OK, every listed value
@@ -418,27 +458,29 @@ impl Instance {
         }
     }
 
-    /// Checks every value first and writes only if all pass: a refused call changes nothing.
-    fn set<T: Copy>(
+    /// Sets `vrs` to `vals` (same length) converted by `value`, of type `T`. Checks every value
+    /// first and writes only if all pass: a refused call changes nothing.
+    pub fn set_as<T: Scalar, C: Copy>(
         &mut self,
         function: &str,
-        ty: VarType,
         vrs: &[ValueRef],
-        vals: &[T],
-        as_number: impl Fn(T) -> Option<f64>,
-        write: impl Fn(&mut Values, ValueRef, T),
+        vals: &[C],
+        value: impl Fn(C) -> T,
     ) -> Status {
+        let ty = T::TYPE;
         let prepared: &'static Prepared = self.prepared;
         let mode = self.mode;
-        let refused = vrs
-            .iter()
-            .zip(vals)
-            .position(|(&vr, &x)| !prepared.access.get(vr).admits(ty, mode, as_number(x)));
+        let refused = vrs.iter().zip(vals).position(|(&vr, &x)| {
+            !prepared
+                .access
+                .get(vr)
+                .admits(ty, mode, value(x).as_number())
+        });
         if let Some(k) = refused {
-            return self.refuse_set(function, ty, vrs[k], as_number(vals[k]));
+            return self.refuse_set(function, ty, vrs[k], value(vals[k]).as_number());
         }
         for (&vr, &x) in vrs.iter().zip(vals) {
-            write(&mut self.values, vr, x);
+            T::write(&mut self.values, vr, value(x));
             if mode == Mode::StepMode && prepared.access.get(vr).logged_in_step_mode {
                 let name = self.prepared_variable(vr).name;
                 self.log
@@ -468,29 +510,15 @@ impl Instance {
     }
 
     pub fn set_f64(&mut self, function: &str, vrs: &[ValueRef], vals: &[f64]) -> Status {
-        self.set(function, VarType::Float64, vrs, vals, Some, Values::set_f64)
+        self.set_as(function, vrs, vals, |x| x)
     }
 
     pub fn set_i32(&mut self, function: &str, vrs: &[ValueRef], vals: &[i32]) -> Status {
-        self.set(
-            function,
-            VarType::Int32,
-            vrs,
-            vals,
-            |i| Some(f64::from(i)),
-            Values::set_i32,
-        )
+        self.set_as(function, vrs, vals, |x| x)
     }
 
     pub fn set_bool(&mut self, function: &str, vrs: &[ValueRef], vals: &[bool]) -> Status {
-        self.set(
-            function,
-            VarType::Boolean,
-            vrs,
-            vals,
-            |_| None,
-            Values::set_bool,
-        )
+        self.set_as(function, vrs, vals, |x| x)
     }
 
     /// The first computed Float64 value (output, calculated parameter, local) that is not
@@ -771,32 +799,35 @@ impl Instance {
         Ok(())
     }
 
-    /// Takes ownership of a new saved state and returns its handle.
-    pub(crate) fn adopt_state(&mut self, state: SavedState) -> *mut SavedState {
-        let p = Box::into_raw(Box::new(state));
-        self.saved.push(p);
-        p
+    /// Keeps a saved state (the bytes of [`Instance::save`]) under a new handle; `None` when no
+    /// handle is left.
+    pub(crate) fn adopt_state(&mut self, bytes: Vec<u8>) -> Option<Handle> {
+        let handle = Handle::fresh()?;
+        self.states.push((handle, bytes));
+        Some(handle)
     }
 
-    /// The saved state behind `p`, if this instance handed it out and it is not freed.
-    pub(crate) fn saved_state(&mut self, p: *mut SavedState) -> Option<&mut SavedState> {
-        if self.saved.contains(&p) {
-            // SAFETY: `p` is in `saved`, so it came from Box::into_raw in `adopt_state` and has
-            // not been freed; `&mut self` makes this the only access.
-            Some(unsafe { &mut *p })
-        } else {
-            None
-        }
+    /// The saved state `handle`, if this instance handed it out and it is not freed.
+    pub(crate) fn state(&self, handle: Handle) -> Option<&Vec<u8>> {
+        self.states
+            .iter()
+            .find(|(h, _)| *h == handle)
+            .map(|(_, bytes)| bytes)
     }
 
-    /// Frees a saved state handed out by this instance; false if `p` is not one of ours.
-    pub(crate) fn free_state(&mut self, p: *mut SavedState) -> bool {
-        match self.saved.iter().position(|&q| q == p) {
+    /// The saved state `handle`, to overwrite.
+    pub(crate) fn state_mut(&mut self, handle: Handle) -> Option<&mut Vec<u8>> {
+        self.states
+            .iter_mut()
+            .find(|(h, _)| *h == handle)
+            .map(|(_, bytes)| bytes)
+    }
+
+    /// Frees the saved state `handle`; false if it is not one of this instance's.
+    pub(crate) fn free_state(&mut self, handle: Handle) -> bool {
+        match self.states.iter().position(|(h, _)| *h == handle) {
             Some(i) => {
-                self.saved.swap_remove(i);
-                // SAFETY: `p` was in `saved` (from Box::into_raw, not yet freed) and is removed
-                // from it now, so it is reclaimed exactly once.
-                drop(unsafe { Box::from_raw(p) });
+                self.states.swap_remove(i);
                 true
             }
             None => false,

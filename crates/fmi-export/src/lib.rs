@@ -11,9 +11,8 @@
 //! | [`access`] | per value reference, what get and set check (derived from the table) |
 //! | [`values`], [`state`] | value store; versioned byte format of FMU states |
 //! | [`logger`], [`status`] | logging through the importer's callback; call status |
-//! | [`ffi`], [`common`], [`resources`] | panic boundary and C helpers shared by both ABIs |
-//! | [`abi`] | the C ABI as one table per FMI version, and [`export_fmu!`] |
-//! | [`fmi2`], [`fmi3`] | the model-agnostic implementation of each table row |
+//! | [`resources`] | the importer's resource location as a folder |
+//! | [`abi`] | the C ABI as one table per FMI version ([`fmi2`], [`fmi3`]), the handle registry, [`export_fmu!`] |
 //!
 //! The layer names no model: each model's FMU library (a cdylib crate of one line) invokes
 //! [`export_fmu!`] with its [`ModelEntry`], so each FMU's binary carries its model only and
@@ -21,11 +20,7 @@
 
 pub mod abi;
 pub mod access;
-pub(crate) mod common;
 pub mod description;
-pub mod ffi;
-pub mod fmi2;
-pub mod fmi3;
 pub mod instance;
 pub mod logger;
 pub mod model;
@@ -37,6 +32,7 @@ pub mod units;
 pub mod values;
 pub mod variables;
 
+pub use abi::{fmi2, fmi3};
 pub use description::FmiVersion;
 pub use logger::Logger;
 pub use model::{
