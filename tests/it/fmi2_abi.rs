@@ -462,3 +462,74 @@ fn instances_run_in_parallel_threads() {
     let parallel: Vec<u64> = threads.into_iter().map(|t| t.join().unwrap()).collect();
     assert_eq!(serial, parallel);
 }
+
+#[test]
+fn freed_foreign_and_misused_handles_are_refused_without_being_read() {
+    let live = Fmu2::new("fmi2_handles_live");
+    live.init(0.0, None);
+    let stale = {
+        let freed = Fmu2::new("fmi2_handles_freed");
+        freed.init(0.0, None);
+        freed.c
+    };
+    let later = Fmu2::new("fmi2_handles_later");
+    assert_ne!(later.c, stale, "a handle is never handed out twice");
+    let mut junk = [0xa5u8; 256];
+    let foreign = junk.as_mut_ptr().cast::<std::ffi::c_void>();
+    let mut state = std::ptr::null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(live.c, &mut state) }, OK);
+    for handle in [stale, foreign, state] {
+        let mut x = 0.0;
+        unsafe {
+            assert_eq!(fmi2DoStep(handle, 0.0, 1e-3, 1), ERROR);
+            assert_eq!(fmi2GetReal(handle, &vr::POSITION, 1, &mut x), ERROR);
+            assert_eq!(fmi2Reset(handle), ERROR);
+            assert_eq!(fmi2SetDebugLogging(handle, 1, 0, std::ptr::null()), ERROR);
+            fmi2FreeInstance(handle);
+        }
+    }
+    assert!(junk.iter().all(|&b| b == 0xa5), "nothing was written");
+    assert!(later.errors().is_empty(), "{:?}", later.errors());
+    // The state survived being passed as an instance (and freed as one).
+    assert_eq!(unsafe { fmi2SetFMUstate(live.c, state) }, OK);
+
+    // State handles are only accepted by the instance that made them, until freed.
+    let other = Fmu2::new("fmi2_handles_other");
+    let mut size = 0;
+    let mut bytes = [0i8; 8];
+    let mut copy = state;
+    unsafe {
+        assert_eq!(fmi2SetFMUstate(other.c, state), ERROR);
+        assert_eq!(fmi2Reset(other.c), OK);
+        assert_eq!(fmi2SerializedFMUstateSize(other.c, state, &mut size), ERROR);
+        assert_eq!(fmi2Reset(other.c), OK);
+        assert_eq!(
+            fmi2SerializeFMUstate(other.c, state, bytes.as_mut_ptr(), 8),
+            ERROR
+        );
+        assert_eq!(fmi2Reset(other.c), OK);
+        assert_eq!(fmi2FreeFMUstate(other.c, &mut copy), ERROR);
+        assert_eq!(
+            copy, state,
+            "a refused free leaves the importer's variable alone"
+        );
+        assert_eq!(
+            fmi2SetFMUstate(other.c, live.c),
+            ERROR,
+            "an instance is no state"
+        );
+    }
+    let refusals = other
+        .errors()
+        .iter()
+        .filter(|m| m.contains("FMUState was not created by this instance"))
+        .count();
+    assert_eq!(refusals, 5, "{:?}", other.errors());
+    unsafe {
+        assert_eq!(fmi2SetFMUstate(live.c, state), OK, "still the live one's");
+        assert_eq!(fmi2FreeFMUstate(live.c, &mut state), OK);
+        assert!(state.is_null());
+        assert_eq!(fmi2SetFMUstate(live.c, copy), ERROR, "freed");
+    }
+    assert!(contains(&live.errors(), "(or was freed)"));
+}

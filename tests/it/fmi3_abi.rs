@@ -352,3 +352,130 @@ fn instances_in_parallel_threads_agree_with_serial_runs() {
     let parallel: Vec<u64> = handles.into_iter().map(|h| h.join().unwrap()).collect();
     assert_eq!(serial, parallel);
 }
+
+/// The environment of an importer whose log callback calls back into the FMU.
+struct Reentrant {
+    instance: std::sync::atomic::AtomicPtr<std::ffi::c_void>,
+    free_inside: std::sync::atomic::AtomicBool,
+    nested: std::sync::Mutex<Vec<u32>>,
+    messages: std::sync::Mutex<Vec<String>>,
+}
+
+unsafe extern "C" fn reenter(
+    env: *mut std::ffi::c_void,
+    _status: fmi_sys::fmi3::fmi3Status,
+    _category: *const std::ffi::c_char,
+    message: *const std::ffi::c_char,
+) {
+    use std::sync::atomic::Ordering::SeqCst;
+    // SAFETY (test): `env` is the `Reentrant` passed at instantiation; `message` a C string.
+    let r = unsafe { &*(env as *const Reentrant) };
+    let text = unsafe { std::ffi::CStr::from_ptr(message) };
+    r.messages
+        .lock()
+        .unwrap()
+        .push(text.to_string_lossy().into_owned());
+    let inst = r.instance.load(SeqCst);
+    if inst.is_null() {
+        return;
+    }
+    let mut t = f64::NAN;
+    // SAFETY (test): a call into the instance that is logging: refused, never aliased.
+    let status = unsafe { fmi3GetFloat64(inst, &0, 1, &mut t, 1) };
+    r.nested.lock().unwrap().push(status);
+    if r.free_inside.load(SeqCst) {
+        // SAFETY (test): freeing the instance while its call is running.
+        unsafe { fmi3FreeInstance(inst) };
+    }
+}
+
+#[test]
+fn calls_from_inside_a_call_are_refused_and_a_free_inside_waits_for_the_call() {
+    use std::sync::atomic::Ordering::SeqCst;
+    let env = Box::new(Reentrant {
+        instance: std::sync::atomic::AtomicPtr::new(std::ptr::null_mut()),
+        free_inside: std::sync::atomic::AtomicBool::new(false),
+        nested: std::sync::Mutex::new(Vec::new()),
+        messages: std::sync::Mutex::new(Vec::new()),
+    });
+    let (name, token) = (cstring("reentrant"), cstring(&drive().fmi3.token));
+    let inst = unsafe {
+        fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            std::ptr::null(),
+            0,
+            &*env as *const Reentrant as *mut std::ffi::c_void,
+            Some(reenter),
+            None,
+        )
+    };
+    assert!(!inst.is_null());
+    env.instance.store(inst, SeqCst);
+    // A refused set logs an Error; the callback's nested get is refused.
+    assert_eq!(fmu_set(inst, vr::POSITION_REF, f64::NAN), ERROR);
+    assert_eq!(*env.nested.lock().unwrap(), [ERROR]);
+    assert!(contains(&env.messages.lock().unwrap(), "is not finite"));
+    // Not busy any more: the same get from outside succeeds.
+    assert_eq!(unsafe { fmi3Reset(inst) }, OK);
+    let mut t = f64::NAN;
+    assert_eq!(unsafe { fmi3GetFloat64(inst, &0, 1, &mut t, 1) }, OK);
+    assert_eq!(t, 0.0);
+    // A free from inside the callback ends the handle at once and the instance after the call.
+    env.free_inside.store(true, SeqCst);
+    assert_eq!(fmu_set(inst, vr::POSITION_REF, f64::INFINITY), ERROR);
+    assert_eq!(*env.nested.lock().unwrap(), [ERROR, ERROR]);
+    env.instance.store(std::ptr::null_mut(), SeqCst);
+    assert_eq!(unsafe { fmi3GetFloat64(inst, &0, 1, &mut t, 1) }, ERROR);
+    unsafe { fmi3FreeInstance(inst) };
+}
+
+fn fmu_set(inst: *mut std::ffi::c_void, vr: u32, x: f64) -> u32 {
+    unsafe { fmi3SetFloat64(inst, &vr, 1, &x, 1) }
+}
+
+#[test]
+fn freed_and_foreign_instance_and_state_handles_are_refused() {
+    let a = Fmu3::new();
+    a.init(0.0, None);
+    let stale = Fmu3::new().inst;
+    let mut word = 0u64;
+    let foreign = (&mut word as *mut u64).cast::<std::ffi::c_void>();
+    let mut state = std::ptr::null_mut();
+    assert_eq!(unsafe { fmi3GetFMUState(a.inst, &mut state) }, OK);
+    for handle in [stale, foreign, state] {
+        let (mut e, mut t, mut r, mut last) = (false, false, false, 0.0);
+        unsafe {
+            assert_eq!(
+                fmi3DoStep(handle, 0.0, 1e-3, true, &mut e, &mut t, &mut r, &mut last),
+                ERROR
+            );
+            assert_eq!(
+                fmi3EnterInitializationMode(handle, false, 0.0, 0.0, false, 0.0),
+                ERROR
+            );
+            fmi3FreeInstance(handle);
+        }
+    }
+    assert_eq!(word, 0, "nothing was written");
+    let b = Fmu3::new();
+    let mut size = 0;
+    unsafe {
+        assert_eq!(fmi3SerializedFMUStateSize(b.inst, state, &mut size), ERROR);
+        assert_eq!(fmi3SerializedFMUStateSize(a.inst, state, &mut size), OK);
+        assert!(size > 0);
+        let copy = state;
+        assert_eq!(fmi3FreeFMUState(a.inst, &mut state), OK);
+        assert!(state.is_null());
+        assert_eq!(fmi3SetFMUState(a.inst, copy), ERROR, "freed");
+    }
+    assert!(contains(
+        &b.messages(),
+        "FMUState was not created by this instance"
+    ));
+}

@@ -44,4 +44,5 @@ mod shipped_binaries;
 mod simulate;
 mod system;
 mod table3_reference;
+mod tiny_model;
 mod tolerance;

@@ -34,12 +34,15 @@ const SET: ModeMask = I | N | S;
 
 const NO_ME: &str = "not supported: this FMU implements Co-Simulation only";
 
-/// The FMI 2.0 table: calls `$crate::$callback! { $pass fmi2 rows… }`.
+/// The FMI 2.0 table: calls `$crate::$callback! { $pass fmi2 rows… }`, the FMU-state rows
+/// added by [`__fmi_state_rows!`](crate::__fmi_state_rows) from the header's names and types.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi2_table {
     ($callback:ident $pass:tt) => {
-        $crate::$callback! { $pass fmi2
+        $crate::__fmi_state_rows! { $callback $pass fmi2
+            (c: fmi2Component, fmi2FMUstate, fmi2Byte) -> fmi2Status
+            [fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize fmi2SerializeFMUstate fmi2DeSerializeFMUstate]
             fmi2GetTypesPlatform() -> *const c_char => text { c"default" };
             fmi2GetVersion() -> *const c_char => text { c"2.0" };
             fmi2SetDebugLogging(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) -> fmi2Status
@@ -71,19 +74,6 @@ macro_rules! __fmi2_table {
                 => call { [SET] (vr: read[nvr], value: read[nvr]) |inst, f| shared::set::<bool, _>(inst, f, vr, value) };
             fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status
                 => call { [SET] (vr: read[nvr], value: present[nvr]) |inst, f| inst.refuse_type(f, vr, "String") };
-
-            fmi2GetFMUstate(c: fmi2Component, FMUState: *mut fmi2FMUstate) -> fmi2Status
-                => call { [ANY] (FMUState: slot) |inst, f| shared::get_fmu_state(inst, f, FMUState) };
-            fmi2SetFMUstate(c: fmi2Component, FMUState: fmi2FMUstate) -> fmi2Status
-                => call { [ANY] (FMUState: state) |inst, f| shared::set_fmu_state(inst, f, FMUState) };
-            fmi2FreeFMUstate(c: fmi2Component, FMUState: *mut fmi2FMUstate) -> fmi2Status
-                => call { [ANY] (FMUState: slot) |inst, f| shared::free_fmu_state(inst, f, FMUState) };
-            fmi2SerializedFMUstateSize(c: fmi2Component, FMUState: fmi2FMUstate, size: *mut usize) -> fmi2Status
-                => call { [ANY] (size: out, FMUState: state) |inst, f| shared::serialized_size(inst, f, FMUState, size) };
-            fmi2SerializeFMUstate(c: fmi2Component, FMUState: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status
-                => call { [ANY] (FMUState: state, serializedState: write_bytes[size]) |inst, f| shared::serialize(inst, f, FMUState, serializedState) };
-            fmi2DeSerializeFMUstate(c: fmi2Component, serializedState: *const fmi2Byte, size: usize, FMUState: *mut fmi2FMUstate) -> fmi2Status
-                => call { [ANY] (FMUState: slot, serializedState: bytes[size]) |inst, f| shared::deserialize(inst, f, FMUState, serializedState) };
 
             fmi2GetDirectionalDerivative(c: fmi2Component, vUnknown_ref: *const fmi2ValueReference, nUnknown: usize, vKnown_ref: *const fmi2ValueReference, nKnown: usize, dvKnown: *const fmi2Real, dvUnknown: *mut fmi2Real) -> fmi2Status
                 => call { [GET] (vUnknown_ref: read[nUnknown], vKnown_ref: read[nKnown], dvKnown: read[nKnown], dvUnknown: write[nUnknown])

@@ -38,12 +38,15 @@ const NO_CLOCKS: &str = "not supported: this FMU has no clocks";
 const NO_EVENTS: &str = "not supported (hasEventMode = false)";
 const NO_ME: &str = "not supported: this FMU implements Co-Simulation only";
 
-/// The FMI 3.0 table: calls `$crate::$callback! { $pass fmi3 rows… }`.
+/// The FMI 3.0 table: calls `$crate::$callback! { $pass fmi3 rows… }`, the FMU-state rows
+/// added by [`__fmi_state_rows!`](crate::__fmi_state_rows) from the header's names and types.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_table {
     ($callback:ident $pass:tt) => {
-        $crate::$callback! { $pass fmi3
+        $crate::__fmi_state_rows! { $callback $pass fmi3
+            (instance: fmi3Instance, fmi3FMUState, fmi3Byte) -> fmi3Status
+            [fmi3GetFMUState fmi3SetFMUState fmi3FreeFMUState fmi3SerializedFMUStateSize fmi3SerializeFMUState fmi3DeserializeFMUState]
             fmi3GetVersion() -> *const c_char => text { c"3.0" };
             fmi3SetDebugLogging(instance: fmi3Instance, loggingOn: fmi3Boolean, nCategories: usize, categories: *const fmi3String) -> fmi3Status
                 => call { [ANY] (categories: names[nCategories]) |inst, f| shared::set_debug_logging(inst, f, loggingOn, &categories) };
@@ -111,19 +114,6 @@ macro_rules! __fmi3_table {
             fmi3GetVariableDependencies(instance: fmi3Instance, dependent: fmi3ValueReference, elementIndicesOfDependent: *mut usize, independents: *mut fmi3ValueReference, elementIndicesOfIndependents: *mut usize, dependencyKinds: *mut fmi3DependencyKind, nDependencies: usize) -> fmi3Status
                 => call { [ANY] (elementIndicesOfDependent: write[nDependencies], independents: write[nDependencies], elementIndicesOfIndependents: write[nDependencies], dependencyKinds: write[nDependencies])
                     |inst, f| variable_dependencies(inst, f, dependent, elementIndicesOfDependent, independents, elementIndicesOfIndependents, dependencyKinds) };
-
-            fmi3GetFMUState(instance: fmi3Instance, FMUState: *mut fmi3FMUState) -> fmi3Status
-                => call { [ANY] (FMUState: slot) |inst, f| shared::get_fmu_state(inst, f, FMUState) };
-            fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3FMUState) -> fmi3Status
-                => call { [ANY] (FMUState: state) |inst, f| shared::set_fmu_state(inst, f, FMUState) };
-            fmi3FreeFMUState(instance: fmi3Instance, FMUState: *mut fmi3FMUState) -> fmi3Status
-                => call { [ANY] (FMUState: slot) |inst, f| shared::free_fmu_state(inst, f, FMUState) };
-            fmi3SerializedFMUStateSize(instance: fmi3Instance, FMUState: fmi3FMUState, size: *mut usize) -> fmi3Status
-                => call { [ANY] (size: out, FMUState: state) |inst, f| shared::serialized_size(inst, f, FMUState, size) };
-            fmi3SerializeFMUState(instance: fmi3Instance, FMUState: fmi3FMUState, serializedState: *mut fmi3Byte, size: usize) -> fmi3Status
-                => call { [ANY] (FMUState: state, serializedState: write_bytes[size]) |inst, f| shared::serialize(inst, f, FMUState, serializedState) };
-            fmi3DeserializeFMUState(instance: fmi3Instance, serializedState: *const fmi3Byte, size: usize, FMUState: *mut fmi3FMUState) -> fmi3Status
-                => call { [ANY] (FMUState: slot, serializedState: bytes[size]) |inst, f| shared::deserialize(inst, f, FMUState, serializedState) };
 
             fmi3GetDirectionalDerivative(instance: fmi3Instance, unknowns: *const fmi3ValueReference, nUnknowns: usize, knowns: *const fmi3ValueReference, nKnowns: usize, seed: *const fmi3Float64, nSeed: usize, sensitivity: *mut fmi3Float64, nSensitivity: usize) -> fmi3Status
                 => call { [DERIVATIVES] (unknowns: read[nUnknowns], knowns: read[nKnowns], seed: read[nSeed], sensitivity: write[nSensitivity])

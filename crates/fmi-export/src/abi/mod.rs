@@ -19,6 +19,9 @@
 //! | `refuse { [modes] Status "why" }` | logs `name: why`; `[modes]` defaults to any mode, the status to Error |
 //! | `absent { [modes] "Type" }` | a getter / setter of a type no variable has (`n = 0` is OK) |
 //!
+//! The six FMU-state functions, alike in both versions but for names and C types, are one
+//! header line of each table that [`__fmi_state_rows!`](crate::__fmi_state_rows) turns into rows.
+//!
 //! Each table is a macro that hands its rows to a callback: [`__fmi_impls!`](crate::__fmi_impls)
 //! (inside this crate) makes one `pub unsafe fn` per row with the mode guard, the panic boundary
 //! and the argument conversions; [`__fmi_exports!`](crate::__fmi_exports) (in the model's FMU
@@ -56,6 +59,40 @@ pub mod modes {
     pub const ANY: ModeMask = I | N | S | T;
     /// No mode: a function whose precondition never holds here (always an illegal call).
     pub const NEVER: ModeMask = 0;
+}
+
+/// The six FMU-state rows, alike in both versions but for their names and C types: a table
+/// names them in a header (`(handle: type, state type, byte type) -> status [get set free size
+/// serialize deserialize]`) before its other rows, and this adds them and calls the callback.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi_state_rows {
+    ($callback:ident $pass:tt $version:ident
+        ($handle:ident : $handle_ty:ty, $state:ty, $byte:ty) -> $status:ty
+        [$get:ident $set:ident $free:ident $size:ident $serialize:ident $deserialize:ident]
+        $($rows:tt)*) => {
+        $crate::$callback! { $pass $version
+            $($rows)*
+            $get($handle: $handle_ty, FMUState: *mut $state) -> $status
+                => call { [$crate::abi::modes::ANY] (FMUState: slot)
+                    |inst, f| $crate::abi::shared::get_fmu_state(inst, f, FMUState) };
+            $set($handle: $handle_ty, FMUState: $state) -> $status
+                => call { [$crate::abi::modes::ANY] (FMUState: state)
+                    |inst, f| $crate::abi::shared::set_fmu_state(inst, f, FMUState) };
+            $free($handle: $handle_ty, FMUState: *mut $state) -> $status
+                => call { [$crate::abi::modes::ANY] (FMUState: slot)
+                    |inst, f| $crate::abi::shared::free_fmu_state(inst, f, FMUState) };
+            $size($handle: $handle_ty, FMUState: $state, size: *mut usize) -> $status
+                => call { [$crate::abi::modes::ANY] (size: out, FMUState: state)
+                    |inst, f| $crate::abi::shared::serialized_size(inst, f, FMUState, size) };
+            $serialize($handle: $handle_ty, FMUState: $state, serializedState: *mut $byte, size: usize) -> $status
+                => call { [$crate::abi::modes::ANY] (FMUState: state, serializedState: write_bytes[size])
+                    |inst, f| $crate::abi::shared::serialize(inst, f, FMUState, serializedState) };
+            $deserialize($handle: $handle_ty, serializedState: *const $byte, size: usize, FMUState: *mut $state) -> $status
+                => call { [$crate::abi::modes::ANY] (FMUState: slot, serializedState: bytes[size])
+                    |inst, f| $crate::abi::shared::deserialize(inst, f, FMUState, serializedState) };
+        }
+    };
 }
 
 /// Table callback: the names, as `&[&str]`.
