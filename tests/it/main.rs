@@ -45,4 +45,5 @@ mod shipped_binaries;
 mod simulate;
 mod system;
 mod table3_reference;
+mod tiny_model;
 mod tolerance;
