@@ -242,8 +242,8 @@ fn linear_bound_is_eq14_and_infinite_when_any_row_is() {
 fn scaled_table_i(l: f64) -> Geometry {
     let mut p = GeometryParams::table_i();
     for i in 0..3 {
-        p.base[i] = p.base[i] * l;
-        p.platform[i] = p.platform[i] * l;
+        p.base[i] *= l;
+        p.platform[i] *= l;
         p.proximal[i] *= l;
         p.distal[i] *= l;
     }
