@@ -172,3 +172,87 @@ fn each_shipped_library_refuses_the_other_models_token() {
         }
     }
 }
+
+/// An importer may close and reopen an FMU's library between instantiations (ecos does, for an
+/// FMU instantiated several times). The library stays loaded (`-z nodelete`), so the instances
+/// of before the reopen stay live and distinct from those made after it.
+#[test]
+fn instances_survive_the_library_being_closed_and_opened_again() {
+    let drive = prrr::models::catalog().by_name("drive").unwrap();
+    let path = shipped_library(drive, FmiVersion::Fmi3);
+    let token = cstring(&drive.rendered(FmiVersion::Fmi3).token);
+    type Instantiate = unsafe extern "C" fn(
+        sys3::fmi3String,
+        sys3::fmi3String,
+        sys3::fmi3String,
+        sys3::fmi3Boolean,
+        sys3::fmi3Boolean,
+        sys3::fmi3Boolean,
+        sys3::fmi3Boolean,
+        *const sys3::fmi3ValueReference,
+        usize,
+        sys3::fmi3InstanceEnvironment,
+        sys3::fmi3LogMessageCallback,
+        sys3::fmi3IntermediateUpdateCallback,
+    ) -> sys3::fmi3Instance;
+    type EnterInitialization = unsafe extern "C" fn(
+        sys3::fmi3Instance,
+        sys3::fmi3Boolean,
+        sys3::fmi3Float64,
+        sys3::fmi3Float64,
+        sys3::fmi3Boolean,
+        sys3::fmi3Float64,
+    ) -> sys3::fmi3Status;
+    let mut instances = Vec::new();
+    for k in 0..3 {
+        // SAFETY (test): the header's signatures; strings outlive the calls.
+        unsafe {
+            let library = libloading::Library::new(&path).unwrap();
+            let instantiate = library
+                .get::<Instantiate>(b"fmi3InstantiateCoSimulation")
+                .unwrap();
+            let name = cstring(&format!("reopened {k}"));
+            let c = instantiate(
+                name.as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                false,
+                false,
+                false,
+                false,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                Some(fmi3_log),
+                None,
+            );
+            assert!(!c.is_null());
+            instances.push(c);
+            // `library` is closed here, as such an importer does.
+        }
+    }
+    assert!(
+        instances[0] != instances[1] && instances[1] != instances[2],
+        "{instances:?}"
+    );
+    // SAFETY (test): as above.
+    unsafe {
+        let library = libloading::Library::new(&path).unwrap();
+        let enter = library
+            .get::<EnterInitialization>(b"fmi3EnterInitializationMode")
+            .unwrap();
+        let free = library
+            .get::<unsafe extern "C" fn(sys3::fmi3Instance)>(b"fmi3FreeInstance")
+            .unwrap();
+        for &c in &instances {
+            // Each instance is in its own Instantiated mode: entering initialization works once.
+            assert_eq!(
+                enter(c, false, 0.0, 0.0, false, 0.0),
+                sys3::fmi3Status_fmi3OK
+            );
+        }
+        for &c in &instances {
+            free(c);
+        }
+    }
+}
