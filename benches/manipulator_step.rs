@@ -33,8 +33,8 @@ fn shipped(name: &str) -> PathBuf {
 /// One drive's part of a system step, and its calls alone.
 fn bench_drive(c: &mut Criterion, version: &str, fmu: &Fmu) {
     let h = 1e-3;
-    let inputs = [drive_vr::POSITION_REF, drive_vr::VELOCITY_FF];
-    let output = [drive_vr::POSITION_MEAS];
+    let inputs = [drive_vr::POSITION_REF.vr(), drive_vr::VELOCITY_FF.vr()];
+    let output = [drive_vr::POSITION_MEAS.vr()];
     let mut measured = [0.0];
     let mut d = initialized_drive(fmu);
     let (mut t, mut k) = (0.0, 0u32);
@@ -72,7 +72,7 @@ fn bench_drive(c: &mut Criterion, version: &str, fmu: &Fmu) {
 /// A drive with the system run's internal step.
 fn initialized_drive(fmu: &Fmu) -> Instance {
     let mut d = fmu.instantiate("bench", Logging::Off).unwrap();
-    d.set_real(&[drive_vr::INTERNAL_STEP], &[DRIVE_INTERNAL_STEP])
+    d.set_real(&[drive_vr::INTERNAL_STEP.vr()], &[DRIVE_INTERNAL_STEP])
         .unwrap();
     d.setup_experiment(0.0, None, None).unwrap();
     d.enter_initialization_mode().unwrap();
@@ -82,7 +82,7 @@ fn initialized_drive(fmu: &Fmu) -> Instance {
 
 fn initialized(fmu: &Fmu, operating_mode: i32) -> Instance {
     let mut m = fmu.instantiate("bench", Logging::Off).unwrap();
-    m.set_integer(&[vr::OPERATING_MODE], &[operating_mode])
+    m.set_integer(&[vr::OPERATING_MODE.vr()], &[operating_mode])
         .unwrap();
     m.setup_experiment(0.0, None, None).unwrap();
     m.enter_initialization_mode().unwrap();
@@ -108,14 +108,14 @@ fn bench(c: &mut Criterion) {
         });
 
         let mut m = initialized(&fmu, 1);
-        let inputs = [vr::X_REF, vr::Y_REF, vr::PHI_REF];
+        let inputs = [vr::X_REF.vr(), vr::Y_REF.vr(), vr::PHI_REF.vr()];
         let outputs = [
-            vr::THETA[0],
-            vr::THETA[1],
-            vr::THETA[2],
-            vr::DELTA,
-            vr::ERR_XY,
-            vr::GAMMA,
+            vr::THETA[0].vr(),
+            vr::THETA[1].vr(),
+            vr::THETA[2].vr(),
+            vr::DELTA.vr(),
+            vr::ERR_XY.vr(),
+            vr::GAMMA.vr(),
         ];
         let mut values = [0.0; 6];
         let mut t = 0.0;

@@ -50,40 +50,42 @@ fn run(d: &mut Instance, h: f64, n: usize, mut each: impl FnMut(&mut Instance)) 
 #[test]
 fn step_response_settles_within_one_encoder_quantum() {
     let mut d = drive(&[], &[]);
-    let q = get(&mut d, vr::ENCODER_QUANTUM);
+    let q = get(&mut d, vr::ENCODER_QUANTUM.vr());
     assert!(
         (q - 2.0 * std::f64::consts::PI / 3600.0).abs() < 1e-15,
         "0.1 deg default"
     );
-    set(&mut d, vr::POSITION_REF, 1.0);
+    set(&mut d, vr::POSITION_REF.vr(), 1.0);
     let mut peak: f64 = 0.0;
-    run(&mut d, 1e-3, 500, |d| peak = peak.max(get(d, vr::POSITION)));
+    run(&mut d, 1e-3, 500, |d| {
+        peak = peak.max(get(d, vr::POSITION.vr()))
+    });
     assert!(
         peak < 1.05,
         "overshoot below 5 % (anti-windup): peak {peak}"
     );
     run(&mut d, 1e-3, 500, |d| {
         assert!(
-            (get(d, vr::POSITION) - 1.0).abs() < q,
+            (get(d, vr::POSITION.vr()) - 1.0).abs() < q,
             "settled within one quantum"
         );
-        assert!(get(d, vr::VELOCITY).abs() < 0.05);
+        assert!(get(d, vr::VELOCITY.vr()).abs() < 0.05);
     });
 }
 
 #[test]
 fn encoder_quantises_to_its_resolution() {
-    let mut d = drive(&[], &[(vr::COUNTS_PER_REV, 360)]);
+    let mut d = drive(&[], &[(vr::COUNTS_PER_REV.vr(), 360)]);
     let q = std::f64::consts::PI / 180.0;
-    assert!((get(&mut d, vr::ENCODER_QUANTUM) - q).abs() < 1e-15);
-    set(&mut d, vr::POSITION_REF, 0.3);
+    assert!((get(&mut d, vr::ENCODER_QUANTUM.vr()) - q).abs() < 1e-15);
+    set(&mut d, vr::POSITION_REF.vr(), 0.3);
     let mut distinct = std::collections::BTreeSet::new();
     run(&mut d, 1e-4, 3000, |d| {
-        let meas = get(d, vr::POSITION_MEAS);
-        let motor = get(d, vr::MOTOR_POSITION);
+        let meas = get(d, vr::POSITION_MEAS.vr());
+        let motor = get(d, vr::MOTOR_POSITION.vr());
         let mut count = [0];
         assert_eq!(
-            d.get_i32("test", &[vr::ENCODER_COUNT], &mut count),
+            d.get_i32("test", &[vr::ENCODER_COUNT.vr()], &mut count),
             Status::Ok
         );
         assert_eq!(meas, f64::from(count[0]) * q, "measured = count * quantum");
@@ -97,19 +99,22 @@ fn encoder_quantises_to_its_resolution() {
         distinct.len() > 10,
         "the encoder counted through the motion"
     );
-    assert!((get(&mut d, vr::POSITION) - 0.3).abs() < q);
+    assert!((get(&mut d, vr::POSITION.vr()) - 0.3).abs() < q);
 }
 
 #[test]
 fn saturation_limits_the_effort() {
     let limit = 5.0;
-    let mut d = drive(&[(vr::EFFORT_LIMIT, limit)], &[]);
-    set(&mut d, vr::POSITION_REF, 2.0);
+    let mut d = drive(&[(vr::EFFORT_LIMIT.vr(), limit)], &[]);
+    set(&mut d, vr::POSITION_REF.vr(), 2.0);
     let (mut peak, mut saturated_steps) = (0.0f64, 0);
     run(&mut d, 1e-3, 1500, |d| {
-        peak = peak.max(get(d, vr::TORQUE).abs());
+        peak = peak.max(get(d, vr::TORQUE.vr()).abs());
         let mut s = [false];
-        assert_eq!(d.get_bool("test", &[vr::SATURATED], &mut s), Status::Ok);
+        assert_eq!(
+            d.get_bool("test", &[vr::SATURATED.vr()], &mut s),
+            Status::Ok
+        );
         saturated_steps += usize::from(s[0]);
     });
     assert_eq!(peak, limit);
@@ -117,9 +122,9 @@ fn saturation_limits_the_effort() {
         saturated_steps > 50,
         "a 2 rad step saturates a 5 N.m drive for a while"
     );
-    let q = get(&mut d, vr::ENCODER_QUANTUM);
+    let q = get(&mut d, vr::ENCODER_QUANTUM.vr());
     assert!(
-        (get(&mut d, vr::POSITION) - 2.0).abs() < 2.0 * q,
+        (get(&mut d, vr::POSITION.vr()) - 2.0).abs() < 2.0 * q,
         "and still arrives"
     );
 }
@@ -127,10 +132,10 @@ fn saturation_limits_the_effort() {
 #[test]
 fn backlash_separates_joint_from_motor() {
     let gap = 0.01;
-    let mut d = drive(&[(vr::BACKLASH, gap)], &[]);
-    set(&mut d, vr::POSITION_REF, 0.5);
+    let mut d = drive(&[(vr::BACKLASH.vr(), gap)], &[]);
+    set(&mut d, vr::POSITION_REF.vr(), 0.5);
     let within_play = |d: &mut Instance| {
-        let slack = get(d, vr::MOTOR_POSITION) - get(d, vr::POSITION);
+        let slack = get(d, vr::MOTOR_POSITION.vr()) - get(d, vr::POSITION.vr());
         assert!(
             slack.abs() <= gap / 2.0 + 1e-12,
             "slack {slack} beyond the play"
@@ -145,7 +150,7 @@ fn backlash_separates_joint_from_motor() {
         slack > 0.4 * gap,
         "moving forward, the motor leads the joint: {slack}"
     );
-    set(&mut d, vr::POSITION_REF, 0.2);
+    set(&mut d, vr::POSITION_REF.vr(), 0.2);
     run(&mut d, 1e-3, 800, |d| {
         within_play(d);
     });
@@ -154,8 +159,8 @@ fn backlash_separates_joint_from_motor() {
         slack < -0.4 * gap,
         "after reversal the joint rests on the other flank: {slack}"
     );
-    let q = get(&mut d, vr::ENCODER_QUANTUM);
-    let joint_error = (get(&mut d, vr::POSITION) - 0.2).abs();
+    let q = get(&mut d, vr::ENCODER_QUANTUM.vr());
+    let joint_error = (get(&mut d, vr::POSITION.vr()) - 0.2).abs();
     assert!(
         joint_error > gap / 2.0 - q,
         "the encoder on the motor cannot see the play: {joint_error}"
@@ -166,18 +171,18 @@ fn backlash_separates_joint_from_motor() {
 fn linear_axis_uses_metres_per_count() {
     let mut d = drive(
         &[
-            (vr::INERTIA, 2.0),
-            (vr::EFFORT_LIMIT, 500.0),
-            (vr::COULOMB_FRICTION, 5.0),
-            (vr::VISCOUS_FRICTION, 20.0),
+            (vr::INERTIA.vr(), 2.0),
+            (vr::EFFORT_LIMIT.vr(), 500.0),
+            (vr::COULOMB_FRICTION.vr(), 5.0),
+            (vr::VISCOUS_FRICTION.vr(), 20.0),
         ],
-        &[(vr::AXIS_KIND, 1)],
+        &[(vr::AXIS_KIND.vr(), 1)],
     );
-    assert_eq!(get(&mut d, vr::ENCODER_QUANTUM), 1e-5);
-    set(&mut d, vr::POSITION_REF, 0.05);
+    assert_eq!(get(&mut d, vr::ENCODER_QUANTUM.vr()), 1e-5);
+    set(&mut d, vr::POSITION_REF.vr(), 0.05);
     run(&mut d, 1e-3, 1000, |_| {});
     assert!(
-        (get(&mut d, vr::POSITION) - 0.05).abs() < 1e-5,
+        (get(&mut d, vr::POSITION.vr()) - 0.05).abs() < 1e-5,
         "within 10 um"
     );
 }
@@ -190,19 +195,22 @@ fn a_modulo_axis_follows_a_wrapping_angle_the_short_way() {
     let wrapped = -PI + 0.01;
     let settle = |modulo: f64| {
         let mut d = drive(
-            &[(vr::INITIAL_POSITION, start), (vr::POSITION_MODULO, modulo)],
+            &[
+                (vr::INITIAL_POSITION.vr(), start),
+                (vr::POSITION_MODULO.vr(), modulo),
+            ],
             &[],
         );
-        set(&mut d, vr::POSITION_REF, start);
+        set(&mut d, vr::POSITION_REF.vr(), start);
         run(&mut d, 1e-3, 200, |_| {});
-        set(&mut d, vr::POSITION_REF, wrapped);
+        set(&mut d, vr::POSITION_REF.vr(), wrapped);
         let mut travel: f64 = 0.0;
         run(&mut d, 1e-3, 1000, |d| {
-            travel = travel.max((get(d, vr::POSITION) - start).abs());
+            travel = travel.max((get(d, vr::POSITION.vr()) - start).abs());
         });
         (
-            get(&mut d, vr::POSITION),
-            get(&mut d, vr::FOLLOWING_ERROR),
+            get(&mut d, vr::POSITION.vr()),
+            get(&mut d, vr::FOLLOWING_ERROR.vr()),
             travel,
         )
     };
@@ -225,14 +233,19 @@ fn results_do_not_depend_on_the_communication_step() {
     // Runs the steps with a held 0.8 rad reference; returns (time, outputs) after every step.
     let simulate = |steps: &[f64]| -> Vec<(f64, [u64; 4])> {
         let mut d = drive(&[], &[]);
-        set(&mut d, vr::POSITION_REF, 0.8);
+        set(&mut d, vr::POSITION_REF.vr(), 0.8);
         steps
             .iter()
             .map(|&h| {
                 let t = d.values().time();
                 assert_eq!(d.do_step("test", t, h), Status::Ok);
-                let outputs = [vr::POSITION, vr::VELOCITY, vr::TORQUE, vr::POSITION_MEAS]
-                    .map(|v| get(&mut d, v).to_bits());
+                let outputs = [
+                    vr::POSITION.vr(),
+                    vr::VELOCITY.vr(),
+                    vr::TORQUE.vr(),
+                    vr::POSITION_MEAS.vr(),
+                ]
+                .map(|v| get(&mut d, v).to_bits());
                 (d.values().time(), outputs)
             })
             .collect()
@@ -271,7 +284,10 @@ fn unstable_parameter_combinations_are_refused_at_initialization() {
         .unwrap_or_else(|e| panic!("{}", e.0));
     d.setup_experiment(0.0, None);
     d.enter_initialization();
-    assert_eq!(d.set_f64("test", &[vr::INTERNAL_STEP], &[5e-3]), Status::Ok);
+    assert_eq!(
+        d.set_f64("test", &[vr::INTERNAL_STEP.vr()], &[5e-3]),
+        Status::Ok
+    );
     assert_eq!(d.exit_initialization(), Status::Error);
 }
 
@@ -283,20 +299,20 @@ fn a_tunable_gain_changed_between_steps_takes_effect_and_is_checked() {
     let mut reference = drive(&[], &[]);
     let mut tuned = drive(&[], &[]);
     for d in [&mut reference, &mut tuned] {
-        set(d, vr::POSITION_REF, 0.2);
+        set(d, vr::POSITION_REF.vr(), 0.2);
         run(d, 1e-3, 20, |_| {});
     }
-    set(&mut tuned, vr::POSITION_GAIN, 60.0);
+    set(&mut tuned, vr::POSITION_GAIN.vr(), 60.0);
     run(&mut reference, 1e-3, 1, |_| {});
     run(&mut tuned, 1e-3, 1, |_| {});
     let (slow, fast) = (
-        get(&mut reference, vr::VELOCITY),
-        get(&mut tuned, vr::VELOCITY),
+        get(&mut reference, vr::VELOCITY.vr()),
+        get(&mut tuned, vr::VELOCITY.vr()),
     );
     assert!(fast > slow, "doubled k_p accelerates: {fast} vs {slow}");
 
     // 1e-4 s internal step * 2000 /s = 0.2 > 0.1.
-    set(&mut tuned, vr::POSITION_GAIN, 2000.0);
+    set(&mut tuned, vr::POSITION_GAIN.vr(), 2000.0);
     let t = tuned.values().time();
     assert_eq!(tuned.do_step("test", t, 1e-3), Status::Error);
 }

@@ -13,7 +13,7 @@ fn contains(messages: &[String], needle: &str) -> bool {
 fn lifecycle_steps_the_drive_to_its_setpoint() {
     let fmu = Fmu2::new("fmi2_lifecycle");
     fmu.init(0.0, Some(2.0));
-    assert_eq!(fmu.set_real(vr::POSITION_REF, 0.5), OK);
+    assert_eq!(fmu.set_real(vr::POSITION_REF.vr(), 0.5), OK);
     let h = 1e-3;
     for i in 0..1000 {
         assert_eq!(fmu.step(i as f64 * h, h), OK, "{:?}", fmu.errors());
@@ -22,17 +22,17 @@ fn lifecycle_steps_the_drive_to_its_setpoint() {
         (fmu.real(0) - 1.0).abs() < 1e-12,
         "time is the new communication point"
     );
-    let q = fmu.real(vr::ENCODER_QUANTUM);
-    assert!((fmu.real(vr::POSITION) - 0.5).abs() < 2.0 * q);
+    let q = fmu.real(vr::ENCODER_QUANTUM.vr());
+    assert!((fmu.real(vr::POSITION.vr()) - 0.5).abs() < 2.0 * q);
     let mut count = 0;
     assert_eq!(
-        unsafe { fmi2GetInteger(fmu.c, &vr::ENCODER_COUNT, 1, &mut count) },
+        unsafe { fmi2GetInteger(fmu.c, &vr::ENCODER_COUNT.vr(), 1, &mut count) },
         OK
     );
-    assert_eq!(f64::from(count) * q, fmu.real(vr::POSITION_MEAS));
+    assert_eq!(f64::from(count) * q, fmu.real(vr::POSITION_MEAS.vr()));
     let mut saturated = 7;
     assert_eq!(
-        unsafe { fmi2GetBoolean(fmu.c, &vr::SATURATED, 1, &mut saturated) },
+        unsafe { fmi2GetBoolean(fmu.c, &vr::SATURATED.vr(), 1, &mut saturated) },
         OK
     );
     assert_eq!(saturated, 0);
@@ -50,12 +50,16 @@ fn lifecycle_steps_the_drive_to_its_setpoint() {
     assert!((last - 1.0).abs() < 1e-12);
     assert_eq!(unsafe { fmi2Terminate(fmu.c) }, OK);
     assert!(
-        fmu.real(vr::POSITION).is_finite(),
+        fmu.real(vr::POSITION.vr()).is_finite(),
         "outputs readable after terminate"
     );
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
     fmu.init(0.0, None);
-    assert_eq!(fmu.real(vr::POSITION), 0.0, "reset restores start values");
+    assert_eq!(
+        fmu.real(vr::POSITION.vr()),
+        0.0,
+        "reset restores start values"
+    );
 }
 
 #[test]
@@ -82,7 +86,7 @@ fn wrong_call_order_is_an_illegal_call_sequence() {
     ));
     let mut x = 0.0;
     assert_eq!(
-        unsafe { fmi2GetReal(fmu.c, &vr::POSITION, 1, &mut x) },
+        unsafe { fmi2GetReal(fmu.c, &vr::POSITION.vr(), 1, &mut x) },
         ERROR
     );
     assert!(contains(
@@ -123,7 +127,7 @@ fn null_pointers_and_unknown_references_are_refused_with_a_message() {
     assert_eq!(unsafe { fmi2GetReal(fmu.c, &999, 1, &mut x) }, ERROR);
     assert!(contains(&fmu.errors(), "unknown value reference 999"));
     assert_eq!(
-        unsafe { fmi2GetReal(std::ptr::null_mut(), &vr::POSITION, 1, &mut x) },
+        unsafe { fmi2GetReal(std::ptr::null_mut(), &vr::POSITION.vr(), 1, &mut x) },
         ERROR
     );
     let mut size = 0;
@@ -205,40 +209,43 @@ fn instantiate_returns_null_and_says_why() {
 #[test]
 fn values_are_checked_before_they_are_set() {
     let fmu = Fmu2::new("fmi2_values");
-    assert_eq!(fmu.set_real(vr::INERTIA, -1.0), ERROR);
+    assert_eq!(fmu.set_real(vr::INERTIA.vr(), -1.0), ERROR);
     assert!(contains(&fmu.errors(), "value -1 for `inertia` is outside"));
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
-    assert_eq!(fmu.set_real(vr::INERTIA, 0.1), OK);
+    assert_eq!(fmu.set_real(vr::INERTIA.vr(), 0.1), OK);
     fmu.init(0.0, None);
-    assert_eq!(fmu.real(vr::POSITION), 0.0);
-    assert_eq!(fmu.set_real(vr::INERTIA, 0.2), ERROR);
+    assert_eq!(fmu.real(vr::POSITION.vr()), 0.0);
+    assert_eq!(fmu.set_real(vr::INERTIA.vr(), 0.2), ERROR);
     assert!(contains(
         &fmu.errors(),
         "cannot set `inertia` in Step Mode: fixed parameters"
     ));
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
     fmu.init(0.0, None);
-    assert_eq!(fmu.set_real(vr::POSITION, 1.0), ERROR);
+    assert_eq!(fmu.set_real(vr::POSITION.vr(), 1.0), ERROR);
     assert!(contains(&fmu.errors(), "outputs cannot be set"));
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
     fmu.init(0.0, None);
-    assert_eq!(fmu.set_real(vr::POSITION_REF, f64::NAN), ERROR);
+    assert_eq!(fmu.set_real(vr::POSITION_REF.vr(), f64::NAN), ERROR);
     assert!(contains(
         &fmu.errors(),
         "value NaN for `position_ref` is not finite"
     ));
     assert_eq!(
-        fmu.real(vr::POSITION_REF),
+        fmu.real(vr::POSITION_REF.vr()),
         0.0,
         "a refused value is not written"
     );
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
     fmu.init(0.0, None);
     // A tunable parameter may change in step mode; a wrong type is refused.
-    assert_eq!(fmu.set_real(vr::POSITION_GAIN, 20.0), OK);
-    assert_eq!(fmu.real(vr::POSITION_GAIN), 20.0);
+    assert_eq!(fmu.set_real(vr::POSITION_GAIN.vr(), 20.0), OK);
+    assert_eq!(fmu.real(vr::POSITION_GAIN.vr()), 20.0);
     let i = 3;
-    assert_eq!(unsafe { fmi2SetInteger(fmu.c, &vr::INERTIA, 1, &i) }, ERROR);
+    assert_eq!(
+        unsafe { fmi2SetInteger(fmu.c, &vr::INERTIA.vr(), 1, &i) },
+        ERROR
+    );
     assert!(contains(
         &fmu.errors(),
         "`inertia` (vr 21) is Float64, not Int32"
@@ -286,13 +293,13 @@ fn fmu_state_round_trip_is_bit_exact_also_in_a_second_instance() {
         (from..to)
             .map(|i| {
                 assert_eq!(fmu.step(i as f64 * h, h), OK);
-                fmu.real(vr::POSITION).to_bits()
+                fmu.real(vr::POSITION.vr()).to_bits()
             })
             .collect()
     };
     let a = Fmu2::new("fmi2_state_a");
     a.init(0.0, None);
-    a.set_real(vr::POSITION_REF, 1.0);
+    a.set_real(vr::POSITION_REF.vr(), 1.0);
     run(&a, 0, 100);
     let mut state = std::ptr::null_mut();
     assert_eq!(unsafe { fmi2GetFMUstate(a.c, &mut state) }, OK);
@@ -339,12 +346,16 @@ fn fmu_state_round_trip_is_bit_exact_also_in_a_second_instance() {
 fn directional_derivatives_match_finite_differences() {
     let fmu = Fmu2::new("fmi2_derivatives");
     fmu.init(0.0, None);
-    fmu.set_real(vr::POSITION_REF, 0.3);
+    fmu.set_real(vr::POSITION_REF.vr(), 0.3);
     for i in 0..50 {
         assert_eq!(fmu.step(i as f64 * 1e-3, 1e-3), OK);
     }
-    let unknowns = [vr::FOLLOWING_ERROR, vr::POSITION_MEAS, vr::TORQUE];
-    let knowns = [vr::POSITION_REF, vr::VELOCITY_FF];
+    let unknowns = [
+        vr::FOLLOWING_ERROR.vr(),
+        vr::POSITION_MEAS.vr(),
+        vr::TORQUE.vr(),
+    ];
+    let knowns = [vr::POSITION_REF.vr(), vr::VELOCITY_FF.vr()];
     for (j, known) in knowns.iter().enumerate() {
         let mut seed = [0.0; 2];
         seed[j] = 1.0;
@@ -380,7 +391,15 @@ fn directional_derivatives_match_finite_differences() {
     // Unknowns that are not outputs are refused.
     let mut out = 0.0;
     let status = unsafe {
-        fmi2GetDirectionalDerivative(fmu.c, &vr::INERTIA, 1, &vr::POSITION_REF, 1, &1.0, &mut out)
+        fmi2GetDirectionalDerivative(
+            fmu.c,
+            &vr::INERTIA.vr(),
+            1,
+            &vr::POSITION_REF.vr(),
+            1,
+            &1.0,
+            &mut out,
+        )
     };
     assert_eq!(status, ERROR);
     assert!(contains(
@@ -435,7 +454,7 @@ fn debug_logging_honours_categories() {
         unsafe { fmi2SetDebugLogging(fmu.c, 1, 0, std::ptr::null()) },
         OK
     );
-    fmu.set_real(vr::POSITION_GAIN, 10.0);
+    fmu.set_real(vr::POSITION_GAIN.vr(), 10.0);
     assert!(contains(
         &fmu.messages(),
         "tunable parameter `position_gain` changed"
@@ -447,11 +466,11 @@ fn instances_run_in_parallel_threads() {
     let simulate = |name: String, target: f64| {
         let fmu = Fmu2::new(&name);
         fmu.init(0.0, None);
-        fmu.set_real(vr::POSITION_REF, target);
+        fmu.set_real(vr::POSITION_REF.vr(), target);
         for i in 0..500 {
             assert_eq!(fmu.step(i as f64 * 1e-3, 1e-3), OK);
         }
-        fmu.real(vr::POSITION).to_bits()
+        fmu.real(vr::POSITION.vr()).to_bits()
     };
     let serial: Vec<u64> = (0..4)
         .map(|k| simulate(format!("fmi2_serial{k}"), 0.1 * k as f64))

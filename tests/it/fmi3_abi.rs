@@ -13,20 +13,20 @@ fn contains(messages: &[String], needle: &str) -> bool {
 fn lifecycle_and_instance_environment() {
     let fmu = Fmu3::new();
     fmu.init(0.0, Some(1.0));
-    assert_eq!(fmu.set(vr::POSITION_REF, -0.4), OK);
+    assert_eq!(fmu.set(vr::POSITION_REF.vr(), -0.4), OK);
     let h = 1e-3;
     for i in 0..1000 {
         assert_eq!(fmu.step(i as f64 * h, h), OK, "{:?}", fmu.messages());
     }
     assert!((fmu.get(0) - 1.0).abs() < 1e-12);
-    assert!((fmu.get(vr::POSITION) + 0.4).abs() < fmu.get(vr::ENCODER_QUANTUM));
+    assert!((fmu.get(vr::POSITION.vr()) + 0.4).abs() < fmu.get(vr::ENCODER_QUANTUM.vr()));
     let (mut count, mut saturated) = (0, true);
     assert_eq!(
-        unsafe { fmi3GetInt32(fmu.inst, &vr::ENCODER_COUNT, 1, &mut count, 1) },
+        unsafe { fmi3GetInt32(fmu.inst, &vr::ENCODER_COUNT.vr(), 1, &mut count, 1) },
         OK
     );
     assert_eq!(
-        unsafe { fmi3GetBoolean(fmu.inst, &vr::SATURATED, 1, &mut saturated, 1) },
+        unsafe { fmi3GetBoolean(fmu.inst, &vr::SATURATED.vr(), 1, &mut saturated, 1) },
         OK
     );
     assert!(!saturated);
@@ -59,7 +59,7 @@ fn call_order_and_arguments_are_checked() {
         unsafe {
             fmi3GetFloat64(
                 fmu.inst,
-                [vr::POSITION, vr::VELOCITY].as_ptr(),
+                [vr::POSITION.vr(), vr::VELOCITY.vr()].as_ptr(),
                 2,
                 x.as_mut_ptr(),
                 1,
@@ -82,7 +82,7 @@ fn call_order_and_arguments_are_checked() {
     fmu.init(0.0, None);
     let mut s: *const std::ffi::c_char = std::ptr::null();
     assert_eq!(
-        unsafe { fmi3GetString(fmu.inst, &vr::POSITION, 1, &mut s, 1) },
+        unsafe { fmi3GetString(fmu.inst, &vr::POSITION.vr(), 1, &mut s, 1) },
         ERROR
     );
     assert!(contains(
@@ -91,7 +91,7 @@ fn call_order_and_arguments_are_checked() {
     ));
     assert_eq!(unsafe { fmi3Reset(fmu.inst) }, OK);
     fmu.init(0.0, None);
-    assert_eq!(fmu.set(vr::VELOCITY_FF, f64::INFINITY), ERROR);
+    assert_eq!(fmu.set(vr::VELOCITY_FF.vr(), f64::INFINITY), ERROR);
     assert!(contains(
         &fmu.messages(),
         "value inf for `velocity_ff` is not finite"
@@ -210,7 +210,7 @@ fn resource_path_without_trailing_separator() {
 fn state_serialization_and_derivatives() {
     let a = Fmu3::new();
     a.init(0.0, None);
-    a.set(vr::POSITION_REF, 0.7);
+    a.set(vr::POSITION_REF.vr(), 0.7);
     for i in 0..100 {
         assert_eq!(a.step(i as f64 * 1e-3, 1e-3), OK);
     }
@@ -244,14 +244,19 @@ fn state_serialization_and_derivatives() {
     for i in 100..200 {
         assert_eq!(a.step(i as f64 * 1e-3, 1e-3), OK);
         assert_eq!(b.step(i as f64 * 1e-3, 1e-3), OK);
-        for v in [vr::POSITION, vr::VELOCITY, vr::TORQUE, vr::POSITION_MEAS] {
+        for v in [
+            vr::POSITION.vr(),
+            vr::VELOCITY.vr(),
+            vr::TORQUE.vr(),
+            vr::POSITION_MEAS.vr(),
+        ] {
             assert_eq!(a.get(v).to_bits(), b.get(v).to_bits());
         }
     }
 
     // Directional and adjoint derivative agree with the analytic partials (transposes).
-    let unknowns = [vr::FOLLOWING_ERROR, vr::POSITION];
-    let knowns = [vr::POSITION_REF, vr::VELOCITY_FF];
+    let unknowns = [vr::FOLLOWING_ERROR.vr(), vr::POSITION.vr()];
+    let knowns = [vr::POSITION_REF.vr(), vr::VELOCITY_FF.vr()];
     let mut dir = [f64::NAN; 2];
     let st = unsafe {
         fmi3GetDirectionalDerivative(
@@ -299,7 +304,7 @@ fn variable_dependencies_match_the_model_structure() {
     let fmu = Fmu3::new();
     let mut n = 99;
     assert_eq!(
-        unsafe { fmi3GetNumberOfVariableDependencies(fmu.inst, vr::FOLLOWING_ERROR, &mut n) },
+        unsafe { fmi3GetNumberOfVariableDependencies(fmu.inst, vr::FOLLOWING_ERROR.vr(), &mut n) },
         OK
     );
     assert_eq!(n, 1);
@@ -308,7 +313,7 @@ fn variable_dependencies_match_the_model_structure() {
         unsafe {
             fmi3GetVariableDependencies(
                 fmu.inst,
-                vr::FOLLOWING_ERROR,
+                vr::FOLLOWING_ERROR.vr(),
                 &mut e,
                 &mut ind,
                 &mut ei,
@@ -322,13 +327,13 @@ fn variable_dependencies_match_the_model_structure() {
         (e, ind, ei, k),
         (
             0,
-            vr::POSITION_REF,
+            vr::POSITION_REF.vr(),
             0,
             fmi_sys::fmi3::fmi3DependencyKind_fmi3Dependent
         )
     );
     assert_eq!(
-        unsafe { fmi3GetNumberOfVariableDependencies(fmu.inst, vr::POSITION_MEAS, &mut n) },
+        unsafe { fmi3GetNumberOfVariableDependencies(fmu.inst, vr::POSITION_MEAS.vr(), &mut n) },
         OK
     );
     assert_eq!(n, 0);
@@ -339,11 +344,11 @@ fn instances_in_parallel_threads_agree_with_serial_runs() {
     let simulate = |target: f64| {
         let fmu = Fmu3::new();
         fmu.init(0.0, None);
-        fmu.set(vr::POSITION_REF, target);
+        fmu.set(vr::POSITION_REF.vr(), target);
         for i in 0..300 {
             assert_eq!(fmu.step(i as f64 * 1e-3, 1e-3), OK);
         }
-        fmu.get(vr::POSITION).to_bits()
+        fmu.get(vr::POSITION.vr()).to_bits()
     };
     let serial: Vec<u64> = (0..4).map(|k| simulate(k as f64 * 0.2)).collect();
     let handles: Vec<_> = (0..4)

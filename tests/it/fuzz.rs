@@ -15,20 +15,20 @@ use rand_chacha::ChaCha8Rng;
 
 const VRS: [u32; 10] = [
     0,
-    vr::POSITION_REF,
-    vr::POSITION,
-    vr::INERTIA,
-    vr::POSITION_GAIN,
-    vr::AXIS_KIND,
-    vr::SATURATED,
-    vr::ENCODER_QUANTUM,
+    vr::POSITION_REF.vr(),
+    vr::POSITION.vr(),
+    vr::INERTIA.vr(),
+    vr::POSITION_GAIN.vr(),
+    vr::AXIS_KIND.vr(),
+    vr::SATURATED.vr(),
+    vr::ENCODER_QUANTUM.vr(),
     999,
     u32::MAX,
 ];
 
 const DRIVE: Target = Target {
     vrs: &VRS,
-    known: vr::POSITION_REF,
+    known: vr::POSITION_REF.vr(),
     real: any_real,
     int: |rng| rng.random_range(-2..3),
 };

@@ -67,13 +67,14 @@ fn drive_fmi2(import: &Fmi2Import, target: f64) -> f64 {
     inst.setup_experiment(None, 0.0, Some(1.0)).expect("setup");
     inst.enter_initialization_mode().expect("enter init");
     inst.exit_initialization_mode().expect("exit init");
-    inst.set_real(&[vr::POSITION_REF], &[target]).expect("set");
+    inst.set_real(&[vr::POSITION_REF.vr()], &[target])
+        .expect("set");
     let h = 1e-3;
     for i in 0..1000 {
         inst.do_step(i as f64 * h, h, true).expect("step");
     }
     let mut x = [0.0];
-    inst.get_real(&[vr::POSITION], &mut x).expect("get");
+    inst.get_real(&[vr::POSITION.vr()], &mut x).expect("get");
     let state = inst.get_fmu_state().expect("state");
     let bytes = inst.serialize_fmu_state(&state).expect("serialize");
     assert!(bytes.starts_with(b"PRRRFMUS"));
@@ -100,7 +101,7 @@ fn rust_fmi_loads_and_steps_the_fmi3_fmu() {
     inst.enter_initialization_mode(None, 0.0, Some(1.0))
         .expect("enter init");
     inst.exit_initialization_mode().expect("exit init");
-    inst.set_float64(&[vr::POSITION_REF], &[-0.25])
+    inst.set_float64(&[vr::POSITION_REF.vr()], &[-0.25])
         .expect("set");
     let h = 1e-3;
     let (mut e, mut t, mut r, mut last) = (false, false, false, 0.0);
@@ -110,7 +111,7 @@ fn rust_fmi_loads_and_steps_the_fmi3_fmu() {
     }
     assert!((last - 1.0).abs() < 1e-12);
     let mut x = [0.0];
-    inst.get_float64(&[vr::POSITION], &mut x).expect("get");
+    inst.get_float64(&[vr::POSITION.vr()], &mut x).expect("get");
     let q = 2.0 * std::f64::consts::PI / 3600.0;
     assert!((x[0] + 0.25).abs() < q, "position {}", x[0]);
     inst.terminate().expect("terminate");

@@ -16,39 +16,39 @@ use rand_chacha::ChaCha8Rng;
 
 const VRS: [u32; 36] = [
     0,
-    vr::X_REF,
-    vr::Y_REF,
-    vr::PHI_REF,
-    vr::DELTA_CMD,
-    vr::TARGET_X,
-    vr::SWITCH_REQUEST,
-    vr::THETA_MEAS[0],
-    vr::DELTA_MEAS,
-    vr::THETA[0],
-    vr::DELTA,
-    vr::KAPPA,
-    vr::REACHABLE,
-    vr::SEGMENT,
-    vr::SWITCHING,
-    vr::X_ACT,
-    vr::DEV_XY,
-    vr::OPERATING_MODE,
-    vr::CRITERION,
-    vr::DELTA_SOURCE,
-    vr::DELTA_HOLD,
-    vr::USE_MEASURED,
-    vr::COMPUTE_NONLINEAR,
-    vr::MODE[0],
-    vr::DTHETA[0],
-    vr::LINKS[0],
-    vr::DELTA_MAX,
-    vr::N_CORNERS,
-    vr::CORNERS[2],
-    vr::SPEED,
-    vr::SAMPLES_PER_SIDE,
-    vr::PATTERN_DELTA[0],
-    vr::CYCLE_TIME,
-    vr::PATTERN_FEASIBLE,
+    vr::X_REF.vr(),
+    vr::Y_REF.vr(),
+    vr::PHI_REF.vr(),
+    vr::DELTA_CMD.vr(),
+    vr::TARGET_X.vr(),
+    vr::SWITCH_REQUEST.vr(),
+    vr::THETA_MEAS[0].vr(),
+    vr::DELTA_MEAS.vr(),
+    vr::THETA[0].vr(),
+    vr::DELTA.vr(),
+    vr::KAPPA.vr(),
+    vr::REACHABLE.vr(),
+    vr::SEGMENT.vr(),
+    vr::SWITCHING.vr(),
+    vr::X_ACT.vr(),
+    vr::DEV_XY.vr(),
+    vr::OPERATING_MODE.vr(),
+    vr::CRITERION.vr(),
+    vr::DELTA_SOURCE.vr(),
+    vr::DELTA_HOLD.vr(),
+    vr::USE_MEASURED.vr(),
+    vr::COMPUTE_NONLINEAR.vr(),
+    vr::MODE[0].vr(),
+    vr::DTHETA[0].vr(),
+    vr::LINKS[0].vr(),
+    vr::DELTA_MAX.vr(),
+    vr::N_CORNERS.vr(),
+    vr::CORNERS[2].vr(),
+    vr::SPEED.vr(),
+    vr::SAMPLES_PER_SIDE.vr(),
+    vr::PATTERN_DELTA[0].vr(),
+    vr::CYCLE_TIME.vr(),
+    vr::PATTERN_FEASIBLE.vr(),
     999,
     u32::MAX,
 ];
@@ -79,7 +79,7 @@ fn int(rng: &mut ChaCha8Rng) -> i32 {
 
 const MANIPULATOR: Target = Target {
     vrs: &VRS,
-    known: vr::X_REF,
+    known: vr::X_REF.vr(),
     real,
     int,
 };
@@ -143,8 +143,8 @@ fn fmi2_random_calls_never_panic_and_every_refusal_is_logged() {
 
 /// Sets a desired pose (follow mode) and steps from `t`; returns the step's status.
 fn fmi2_pose_step(fmu: &Fmu2, x: f64, y: f64, t: f64) -> u32 {
-    assert_eq!(fmu.set_real(vr::X_REF, x), OK);
-    assert_eq!(fmu.set_real(vr::Y_REF, y), OK);
+    assert_eq!(fmu.set_real(vr::X_REF.vr(), x), OK);
+    assert_eq!(fmu.set_real(vr::Y_REF.vr(), y), OK);
     fmu.step(t, 1e-3)
 }
 
@@ -153,7 +153,7 @@ fn an_unreachable_pose_makes_the_step_return_warning_once_per_episode() {
     let fmu = Fmu2::of(manipulator(), "unreachable_status", None);
     // SAFETY (test): valid instance and pointers.
     assert_eq!(
-        unsafe { fmi2SetInteger(fmu.c, &vr::OPERATING_MODE, 1, &1) },
+        unsafe { fmi2SetInteger(fmu.c, &vr::OPERATING_MODE.vr(), 1, &1) },
         OK
     );
     fmu.init(0.0, None);
@@ -173,12 +173,12 @@ fn an_unreachable_pose_makes_the_step_return_warning_once_per_episode() {
 
     let fmu = Fmu3::of(manipulator(), None);
     assert_eq!(
-        unsafe { fmi3SetInt32(fmu.inst, &vr::OPERATING_MODE, 1, &1, 1) },
+        unsafe { fmi3SetInt32(fmu.inst, &vr::OPERATING_MODE.vr(), 1, &1, 1) },
         OK
     );
     fmu.init(0.0, None);
     let step = |x: f64, t: f64| {
-        assert_eq!(fmu.set(vr::X_REF, x), OK);
+        assert_eq!(fmu.set(vr::X_REF.vr(), x), OK);
         fmu.step(t, 1e-3)
     };
     assert_eq!(step(0.4, 0.0), OK);

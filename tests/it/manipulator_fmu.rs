@@ -5,6 +5,7 @@
 use crate::harness_common as common;
 use crate::manipulator_common::*;
 
+use prrr::fmi::variables::refs;
 use prrr::harness::{Fmu, HarnessError, Instance, Logging, Status, Value, ValueType};
 use prrr::kinematics::{forward_kinematics, nonlinear_worst_case, Point, Pose};
 use prrr::models::manipulator::variables::vr;
@@ -67,7 +68,12 @@ fn flag(m: &mut Instance, vr: u32) -> bool {
 
 fn command(m: &mut Instance, pose: &Pose, delta: f64) {
     m.set_real(
-        &[vr::X_REF, vr::Y_REF, vr::PHI_REF, vr::DELTA_CMD],
+        &[
+            vr::X_REF.vr(),
+            vr::Y_REF.vr(),
+            vr::PHI_REF.vr(),
+            vr::DELTA_CMD.vr(),
+        ],
         &[pose.x, pose.y, pose.phi, delta],
     )
     .unwrap();
@@ -117,8 +123,8 @@ fn follow_mode_outputs_equal_the_library() {
             let ev = reference.evaluate(&pose, delta);
             let what = format!("{} step {k}", version(&fmu));
             assert_outputs(&what, &outputs(&mut m), &ev);
-            assert!(flag(&mut m, vr::REACHABLE), "{what}");
-            assert_eq!(flag(&mut m, vr::SINGULAR), ev.singular(), "{what}");
+            assert!(flag(&mut m, vr::REACHABLE.vr()), "{what}");
+            assert_eq!(flag(&mut m, vr::SINGULAR.vr()), ev.singular(), "{what}");
         }
     }
 }
@@ -135,7 +141,7 @@ fn trajectory_mode_pattern_and_outputs_equal_the_library() {
             let reference = Reference::read(&mut m);
             let pattern = reference.pattern();
             let what = format!("{} criterion {criterion}", version(&fmu));
-            for (k, &pattern_vr) in vr::PATTERN_DELTA.iter().enumerate() {
+            for (k, &pattern_vr) in refs(vr::PATTERN_DELTA).iter().enumerate() {
                 let want = pattern.get(k).copied().unwrap_or(0.0);
                 assert_close(
                     &format!("{what} pattern_delta{}", k + 1),
@@ -144,7 +150,7 @@ fn trajectory_mode_pattern_and_outputs_equal_the_library() {
                 );
             }
             let timeline = reference.timeline(&pattern);
-            assert_close(&what, m.real(vr::CYCLE_TIME), timeline.period());
+            assert_close(&what, m.real(vr::CYCLE_TIME.vr()), timeline.period());
             // One whole cycle at 1 ms, outputs at every communication point.
             let steps = (timeline.period() / H).ceil() as usize;
             let mut switches = 0;
@@ -168,7 +174,7 @@ fn trajectory_mode_pattern_and_outputs_equal_the_library() {
                         let mut d = after[i] - before[i];
                         d -= std::f64::consts::TAU * (d / std::f64::consts::TAU).round();
                         let want = d / (2.0 * e);
-                        let got = m.real(vr::THETA_DOT[i]);
+                        let got = m.real(vr::THETA_DOT[i].vr());
                         assert!(
                             (got - want).abs() <= 1e-6 * (1.0 + want.abs()),
                             "{at}: theta{}_dot {got} vs {want}",
@@ -176,8 +182,8 @@ fn trajectory_mode_pattern_and_outputs_equal_the_library() {
                         );
                     }
                 }
-                assert_eq!(m.int(vr::SEGMENT), sp.segment as i32, "{at}");
-                assert_eq!(flag(&mut m, vr::SWITCHING), sp.switching, "{at}");
+                assert_eq!(m.int(vr::SEGMENT.vr()), sp.segment as i32, "{at}");
+                assert_eq!(flag(&mut m, vr::SWITCHING.vr()), sp.switching, "{at}");
                 switches += usize::from(sp.switching);
             }
             if criterion > 0 {
@@ -201,7 +207,11 @@ fn pattern_feasible_is_the_optimisers_verdict() {
             let reference = Reference::read(&mut m);
             let want = reference.pattern_feasible();
             assert_eq!(want, far_corner.is_none(), "the cases are what they claim");
-            assert_eq!(flag(&mut m, vr::PATTERN_FEASIBLE), want, "{far_corner:?}");
+            assert_eq!(
+                flag(&mut m, vr::PATTERN_FEASIBLE.vr()),
+                want,
+                "{far_corner:?}"
+            );
         }
     }
 }
@@ -261,7 +271,8 @@ fn run(
         .map(|k| {
             if let Some((pose, delta, request)) = inputs(k) {
                 command(m, &pose, delta);
-                m.set_integer(&[vr::SWITCH_REQUEST], &[request]).unwrap();
+                m.set_integer(&[vr::SWITCH_REQUEST.vr()], &[request])
+                    .unwrap();
             }
             m.do_step(k as f64 * H, H).unwrap();
             all_outputs(fmu, m)
@@ -348,17 +359,17 @@ fn a_restored_state_is_mid_switch() {
         );
         command(&mut m, &Pose::new(0.5, 0.6, 0.1), 0.0);
         m.do_step(0.0, 1.4).unwrap();
-        m.set_integer(&[vr::SWITCH_REQUEST], &[1]).unwrap();
+        m.set_integer(&[vr::SWITCH_REQUEST.vr()], &[1]).unwrap();
         m.do_step(1.4, 0.1).unwrap();
-        assert!(flag(&mut m, vr::SWITCHING));
+        assert!(flag(&mut m, vr::SWITCHING.vr()));
     }
 }
 
 #[test]
 fn directional_derivatives_are_available_right_after_a_restore() {
     let (unknowns, knowns) = (
-        [vr::THETA[0], vr::PSI[1], vr::DELTA],
-        [vr::X_REF, vr::DELTA_CMD],
+        [vr::THETA[0].vr(), vr::PSI[1].vr(), vr::DELTA.vr()],
+        [vr::X_REF.vr(), vr::DELTA_CMD.vr()],
     );
     let derivative = |m: &mut Instance| {
         let mut d = [0.0; 3];
@@ -436,18 +447,23 @@ fn assert_derivatives(m: &mut Instance, unknowns: &[u32], knowns: &[u32], what: 
 #[test]
 fn directional_derivatives_match_central_differences() {
     let unknowns = [
-        vr::THETA[0],
-        vr::THETA[1],
-        vr::THETA[2],
-        vr::PSI[0],
-        vr::PSI[1],
-        vr::PSI[2],
-        vr::DELTA,
-        vr::X,
-        vr::Y,
-        vr::PHI,
+        vr::THETA[0].vr(),
+        vr::THETA[1].vr(),
+        vr::THETA[2].vr(),
+        vr::PSI[0].vr(),
+        vr::PSI[1].vr(),
+        vr::PSI[2].vr(),
+        vr::DELTA.vr(),
+        vr::X.vr(),
+        vr::Y.vr(),
+        vr::PHI.vr(),
     ];
-    let knowns = [vr::X_REF, vr::Y_REF, vr::PHI_REF, vr::DELTA_CMD];
+    let knowns = [
+        vr::X_REF.vr(),
+        vr::Y_REF.vr(),
+        vr::PHI_REF.vr(),
+        vr::DELTA_CMD.vr(),
+    ];
     for fmu in both() {
         let mut m = follow(&fmu, "dd", &[]);
         let reference = Reference::read(&mut m);
@@ -465,19 +481,19 @@ fn directional_derivatives_match_central_differences() {
 #[test]
 fn measured_joint_derivatives_match_central_differences() {
     let unknowns = [
-        vr::X_ACT,
-        vr::Y_ACT,
-        vr::PHI_ACT,
-        vr::DEV_X,
-        vr::DEV_Y,
-        vr::DEV_PHI,
-        vr::DEV_XY,
+        vr::X_ACT.vr(),
+        vr::Y_ACT.vr(),
+        vr::PHI_ACT.vr(),
+        vr::DEV_X.vr(),
+        vr::DEV_Y.vr(),
+        vr::DEV_PHI.vr(),
+        vr::DEV_XY.vr(),
     ];
     let knowns = [
-        vr::THETA_MEAS[0],
-        vr::THETA_MEAS[1],
-        vr::THETA_MEAS[2],
-        vr::DELTA_MEAS,
+        vr::THETA_MEAS[0].vr(),
+        vr::THETA_MEAS[1].vr(),
+        vr::THETA_MEAS[2].vr(),
+        vr::DELTA_MEAS.vr(),
     ];
     for fmu in both() {
         let mut m = follow(&fmu, "dd_meas", &[("use_measured", Value::Boolean(true))]);
@@ -489,8 +505,8 @@ fn measured_joint_derivatives_match_central_differences() {
             let actual = Pose::new(pose.x + 2e-3, pose.y - 1e-3, pose.phi + 1e-3);
             let joints = reference.evaluate(&actual, delta).ik;
             command(&mut m, &pose, delta);
-            m.set_real(&vr::THETA_MEAS, &joints.theta()).unwrap();
-            m.set_real(&[vr::DELTA_MEAS], &[delta]).unwrap();
+            m.set_real(&refs(vr::THETA_MEAS), &joints.theta()).unwrap();
+            m.set_real(&[vr::DELTA_MEAS.vr()], &[delta]).unwrap();
             m.do_step(k as f64 * H, H).unwrap();
             let what = format!("{} at {actual:?}, delta {delta}", version(&fmu));
             assert_derivatives(&mut m, &unknowns, &knowns, &what);
@@ -559,7 +575,7 @@ fn an_unreachable_pose_warns_holds_the_setpoints_and_the_simulation_goes_on() {
             warned[0].contains("holding the last valid setpoints"),
             "{warned:?}"
         );
-        assert!(!flag(&mut m, vr::REACHABLE));
+        assert!(!flag(&mut m, vr::REACHABLE.vr()));
         let now = outputs(&mut m);
         // θ, δ, ψ and the indices are held; the desired pose reports what was asked.
         assert_eq!(now[..7], held[..7]);
@@ -575,7 +591,7 @@ fn an_unreachable_pose_warns_holds_the_setpoints_and_the_simulation_goes_on() {
         let (next, delta) = reference.random_configuration(&mut ChaCha8Rng::seed_from_u64(6));
         command(&mut m, &next, delta);
         m.do_step(10.0 * H, H).unwrap();
-        assert!(flag(&mut m, vr::REACHABLE));
+        assert!(flag(&mut m, vr::REACHABLE.vr()));
         assert_outputs(
             "recovered",
             &outputs(&mut m),
@@ -599,11 +615,11 @@ fn delta_cmd_out_of_range_warns_and_holds_delta() {
         let warned = warnings_since(&m, mark);
         assert_eq!(warned.len(), 1, "{warned:?}");
         assert!(warned[0].contains("delta_cmd"), "{warned:?}");
-        assert_eq!(m.real(vr::DELTA), 0.05);
+        assert_eq!(m.real(vr::DELTA.vr()), 0.05);
         assert_outputs("held", &outputs(&mut m), &reference.evaluate(&pose, 0.05));
         command(&mut m, &pose, hi);
         m.do_step(2.0 * H, H).unwrap();
-        assert_eq!(m.real(vr::DELTA), hi, "the range is inclusive");
+        assert_eq!(m.real(vr::DELTA.vr()), hi, "the range is inclusive");
     }
 }
 
@@ -626,20 +642,20 @@ fn a_switch_request_moves_delta_to_the_optimum_of_the_requested_segment() {
         let pose = Pose::new(from.x, from.y, phi);
         command(&mut m, &pose, 0.0);
         m.do_step(0.0, H).unwrap();
-        assert!(!flag(&mut m, vr::SWITCHING));
-        assert_eq!((m.real(vr::DELTA), m.int(vr::SEGMENT)), (0.0, 0));
+        assert!(!flag(&mut m, vr::SWITCHING.vr()));
+        assert_eq!((m.real(vr::DELTA.vr()), m.int(vr::SEGMENT.vr())), (0.0, 0));
 
-        m.set_integer(&[vr::SWITCH_REQUEST], &[1]).unwrap();
+        m.set_integer(&[vr::SWITCH_REQUEST.vr()], &[1]).unwrap();
         let mut k = 1;
         let mut previous = 0.0;
         loop {
             m.do_step(k as f64 * H, H).unwrap();
             k += 1;
-            if !flag(&mut m, vr::SWITCHING) {
+            if !flag(&mut m, vr::SWITCHING.vr()) {
                 break;
             }
             // δ travels monotonically from 0 towards the optimum.
-            let delta = m.real(vr::DELTA) * optimum.signum();
+            let delta = m.real(vr::DELTA.vr()) * optimum.signum();
             assert!(
                 delta >= previous && delta <= optimum.abs() + 1e-12,
                 "{delta}"
@@ -648,8 +664,8 @@ fn a_switch_request_moves_delta_to_the_optimum_of_the_requested_segment() {
             assert!(k < 100_000, "the switch ends");
         }
         assert!(k > 10, "a switch takes time: {k} steps");
-        assert_close("switched delta", m.real(vr::DELTA), optimum);
-        assert_eq!(m.int(vr::SEGMENT), 1);
+        assert_close("switched delta", m.real(vr::DELTA.vr()), optimum);
+        assert_eq!(m.int(vr::SEGMENT.vr()), 1);
         assert_outputs(
             "after the switch",
             &outputs(&mut m),
@@ -657,8 +673,8 @@ fn a_switch_request_moves_delta_to_the_optimum_of_the_requested_segment() {
         );
         // No new request, no new switch.
         m.do_step(k as f64 * H, H).unwrap();
-        assert!(!flag(&mut m, vr::SWITCHING));
-        assert_eq!(m.int(vr::SEGMENT), 1);
+        assert!(!flag(&mut m, vr::SWITCHING.vr()));
+        assert_eq!(m.int(vr::SEGMENT.vr()), 1);
     }
 }
 
@@ -673,22 +689,26 @@ fn measured_joints_from_inverse_kinematics_give_back_the_pose() {
             let joints = reference.evaluate(&pose, delta).ik.theta();
             // The desired pose differs, so x_act is not merely a copy of x.
             command(&mut m, &Pose::new(pose.x + 1e-3, pose.y, pose.phi), delta);
-            m.set_real(&vr::THETA_MEAS, &joints).unwrap();
-            m.set_real(&[vr::DELTA_MEAS], &[delta]).unwrap();
+            m.set_real(&refs(vr::THETA_MEAS), &joints).unwrap();
+            m.set_real(&[vr::DELTA_MEAS.vr()], &[delta]).unwrap();
             m.do_step(k as f64 * H, H).unwrap();
             let what = format!("{} {pose:?}", version(&fmu));
             for (vr, want) in [
-                (vr::X_ACT, pose.x),
-                (vr::Y_ACT, pose.y),
-                (vr::PHI_ACT, pose.phi),
+                (vr::X_ACT.vr(), pose.x),
+                (vr::Y_ACT.vr(), pose.y),
+                (vr::PHI_ACT.vr(), pose.phi),
             ] {
                 assert_close(&format!("{what}: vr {vr}"), m.real(vr), want);
             }
-            assert_close(&what, m.real(vr::DEV_X), m.real(vr::X_ACT) - m.real(vr::X));
             assert_close(
                 &what,
-                m.real(vr::DEV_PHI),
-                m.real(vr::PHI_ACT) - m.real(vr::PHI),
+                m.real(vr::DEV_X.vr()),
+                m.real(vr::X_ACT.vr()) - m.real(vr::X.vr()),
+            );
+            assert_close(
+                &what,
+                m.real(vr::DEV_PHI.vr()),
+                m.real(vr::PHI_ACT.vr()) - m.real(vr::PHI.vr()),
             );
         }
     }
@@ -705,14 +725,19 @@ fn measured_joints_that_close_no_loop_warn_on_read_and_hold_the_actual_pose() {
         let (pose, delta) = reference.random_configuration(&mut ChaCha8Rng::seed_from_u64(9));
         let joints = reference.evaluate(&pose, delta).ik.theta();
         command(&mut m, &pose, delta);
-        m.set_real(&vr::THETA_MEAS, &joints).unwrap();
-        m.set_real(&[vr::DELTA_MEAS], &[delta]).unwrap();
+        m.set_real(&refs(vr::THETA_MEAS), &joints).unwrap();
+        m.set_real(&[vr::DELTA_MEAS.vr()], &[delta]).unwrap();
         m.do_step(0.0, H).unwrap();
-        let good = [m.real(vr::X_ACT), m.real(vr::Y_ACT), m.real(vr::PHI_ACT)];
+        let good = [
+            m.real(vr::X_ACT.vr()),
+            m.real(vr::Y_ACT.vr()),
+            m.real(vr::PHI_ACT.vr()),
+        ];
         assert_close("actual pose", good[0], pose.x);
         // Joints whose elbows are too far apart for the platform.
-        m.set_real(&vr::THETA_MEAS, &[3.0, -0.5, 2.5]).unwrap();
-        m.set_real(&[vr::DELTA_MEAS], &[0.4]).unwrap();
+        m.set_real(&refs(vr::THETA_MEAS), &[3.0, -0.5, 2.5])
+            .unwrap();
+        m.set_real(&[vr::DELTA_MEAS.vr()], &[0.4]).unwrap();
         let mark = m.log().len();
         m.do_step(H, H).unwrap();
         assert!(
@@ -721,8 +746,11 @@ fn measured_joints_that_close_no_loop_warn_on_read_and_hold_the_actual_pose() {
         );
         let mut held = [0.0; 3];
         // A Warning status: the harness passes the values on.
-        m.get_real(&[vr::X_ACT, vr::Y_ACT, vr::PHI_ACT], &mut held)
-            .unwrap();
+        m.get_real(
+            &[vr::X_ACT.vr(), vr::Y_ACT.vr(), vr::PHI_ACT.vr()],
+            &mut held,
+        )
+        .unwrap();
         let warned = warnings_since(&m, mark);
         assert_eq!(warned.len(), 1, "{warned:?}");
         assert!(
@@ -733,12 +761,12 @@ fn measured_joints_that_close_no_loop_warn_on_read_and_hold_the_actual_pose() {
         // Still no loop: no new warning; joints back: the pose follows again.
         let mark = m.log().len();
         m.do_step(2.0 * H, H).unwrap();
-        let _ = m.real(vr::X_ACT);
+        let _ = m.real(vr::X_ACT.vr());
         assert!(warnings_since(&m, mark).is_empty());
-        m.set_real(&vr::THETA_MEAS, &joints).unwrap();
-        m.set_real(&[vr::DELTA_MEAS], &[delta]).unwrap();
+        m.set_real(&refs(vr::THETA_MEAS), &joints).unwrap();
+        m.set_real(&[vr::DELTA_MEAS.vr()], &[delta]).unwrap();
         m.do_step(3.0 * H, H).unwrap();
-        assert_close("recovered", m.real(vr::X_ACT), pose.x);
+        assert_close("recovered", m.real(vr::X_ACT.vr()), pose.x);
     }
 }
 
@@ -785,7 +813,8 @@ fn a_failed_initialization_leaves_an_instance_that_refuses_but_never_panics() {
         let read = m.get_real(&KINEMATIC_OUTPUTS, &mut x);
         assert_read_or_refused(&read);
         let mut d = [0.0];
-        let derivative = m.directional_derivative(&[vr::THETA[0]], &[vr::X_REF], &[1.0], &mut d);
+        let derivative =
+            m.directional_derivative(&[vr::THETA[0].vr()], &[vr::X_REF.vr()], &[1.0], &mut d);
         assert_refused_without_panic(derivative, "directional derivative");
         let state = m.get_state().unwrap();
         let bytes = m.serialize_state(&state).unwrap();
@@ -818,7 +847,8 @@ fn on_demand_outputs_equal_the_library_after_restores_and_measured_joint_changes
         let mut m = follow(&fmu, "on demand", &extra);
         let reference = Reference::read(&mut m);
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let nonlinear = |m: &mut Instance| [m.real(vr::NL_ERR_XY), m.real(vr::NL_ERR_PHI)];
+        let nonlinear =
+            |m: &mut Instance| [m.real(vr::NL_ERR_XY.vr()), m.real(vr::NL_ERR_PHI.vr())];
         for k in 0..200 {
             let what = format!("{} step {k}", version(&fmu));
             let (pose, delta) = reference.random_configuration(&mut rng);
@@ -835,8 +865,8 @@ fn on_demand_outputs_equal_the_library_after_restores_and_measured_joint_changes
             // Measured joints near the commanded ones: only the actual pose may change.
             let theta = ev.ik.theta();
             let meas = [theta[0] + 1e-4, theta[1] - 1e-4, theta[2], ev.ik.delta];
-            m.set_real(&vr::THETA_MEAS, &meas[..3]).unwrap();
-            m.set_real(&[vr::DELTA_MEAS], &meas[3..]).unwrap();
+            m.set_real(&refs(vr::THETA_MEAS), &meas[..3]).unwrap();
+            m.set_real(&[vr::DELTA_MEAS.vr()], &meas[3..]).unwrap();
             assert_outputs(&what, &outputs(&mut m), &ev);
             let got = nonlinear(&mut m);
             for (g, w) in got.into_iter().zip(want) {
@@ -845,7 +875,11 @@ fn on_demand_outputs_equal_the_library_after_restores_and_measured_joint_changes
             // Newton from another guess than the FMU's (its last actual pose): the same root.
             let joints = [meas[0], meas[1], meas[2]];
             let fk = forward_kinematics(&reference.geometry, joints, meas[3], &pose).unwrap();
-            let actual = [m.real(vr::X_ACT), m.real(vr::Y_ACT), m.real(vr::PHI_ACT)];
+            let actual = [
+                m.real(vr::X_ACT.vr()),
+                m.real(vr::Y_ACT.vr()),
+                m.real(vr::PHI_ACT.vr()),
+            ];
             let error = (actual[0] - fk.pose.x)
                 .abs()
                 .max((actual[1] - fk.pose.y).abs())

@@ -135,7 +135,7 @@ fn fmi3_instance(import: &Fmi3Import, name: &str) -> Instance3 {
 }
 
 fn assert_follow_mode(m: &mut impl Slave, what: &str) {
-    m.set_int(vr::OPERATING_MODE, 1);
+    m.set_int(vr::OPERATING_MODE.vr(), 1);
     m.initialize();
     let reference = Reference::read(m);
     let mut rng = ChaCha8Rng::seed_from_u64(20);
@@ -143,15 +143,20 @@ fn assert_follow_mode(m: &mut impl Slave, what: &str) {
     for k in 0..500 {
         let (pose, delta) = reference.random_configuration(&mut rng);
         m.set_reals(
-            &[vr::X_REF, vr::Y_REF, vr::PHI_REF, vr::DELTA_CMD],
+            &[
+                vr::X_REF.vr(),
+                vr::Y_REF.vr(),
+                vr::PHI_REF.vr(),
+                vr::DELTA_CMD.vr(),
+            ],
             &[pose.x, pose.y, pose.phi, delta],
         );
         m.step(k as f64 * H, H);
         m.reals(&KINEMATIC_OUTPUTS, &mut out);
         let ev = reference.evaluate(&pose, delta);
         assert_outputs(&format!("{what} step {k}"), &out, &ev);
-        assert!(m.flag(vr::REACHABLE));
-        assert_eq!(m.flag(vr::SINGULAR), ev.singular());
+        assert!(m.flag(vr::REACHABLE.vr()));
+        assert_eq!(m.flag(vr::SINGULAR.vr()), ev.singular());
     }
 }
 
@@ -160,7 +165,7 @@ fn assert_trajectory_mode(m: &mut impl Slave, what: &str) {
     let reference = Reference::read(m);
     let pattern = reference.pattern();
     for (k, want) in pattern.iter().enumerate() {
-        assert_close(what, m.real(vr::PATTERN_DELTA[k]), *want);
+        assert_close(what, m.real(vr::PATTERN_DELTA[k].vr()), *want);
     }
     let timeline = reference.timeline(&pattern);
     let mut out = [0.0; 18];
@@ -174,8 +179,8 @@ fn assert_trajectory_mode(m: &mut impl Slave, what: &str) {
         m.reals(&KINEMATIC_OUTPUTS, &mut out);
         let at = format!("{what} t = {}", t + h);
         assert_outputs(&at, &out, &reference.evaluate(&sp.pose, sp.delta));
-        assert_eq!(m.int(vr::SEGMENT), sp.segment as i32, "{at}");
-        assert_eq!(m.flag(vr::SWITCHING), sp.switching, "{at}");
+        assert_eq!(m.int(vr::SEGMENT.vr()), sp.segment as i32, "{at}");
+        assert_eq!(m.flag(vr::SWITCHING.vr()), sp.switching, "{at}");
     }
 }
 
@@ -213,7 +218,7 @@ fn fmi2_serialized_state_continues_in_another_instance() {
                 let s = k as f64 * 1e-4;
                 let pose = Pose::new(0.4 + s, 0.55, 0.05 - s);
                 m.set_reals(
-                    &[vr::X_REF, vr::Y_REF, vr::PHI_REF],
+                    &[vr::X_REF.vr(), vr::Y_REF.vr(), vr::PHI_REF.vr()],
                     &[pose.x, pose.y, pose.phi],
                 );
                 m.step(k as f64 * H, H);
@@ -223,7 +228,7 @@ fn fmi2_serialized_state_continues_in_another_instance() {
             .collect()
     };
     let mut a = fmi2_instance(&import, "a");
-    a.set_int(vr::OPERATING_MODE, 1);
+    a.set_int(vr::OPERATING_MODE.vr(), 1);
     a.initialize();
     run(&mut a, 0, 500);
     let state = a.get_fmu_state().unwrap();

@@ -103,7 +103,7 @@ impl Instance {
     ) -> Result<Self, (String, Logger)> {
         let model = match (prepared.entry.create)(&ctx) {
             Ok(m) => m,
-            Err(why) => return Err((why, log)),
+            Err(why) => return Err((why.to_string(), log)),
         };
         Ok(Instance {
             magic: INSTANCE_MAGIC,
@@ -743,7 +743,7 @@ impl Instance {
         self.check_restored_values(&values)?;
         let model_bytes = r.bytes()?;
         r.finish()?;
-        let mut model = (self.prepared.entry.create)(&self.ctx)?;
+        let mut model = (self.prepared.entry.create)(&self.ctx).map_err(|e| e.to_string())?;
         let mut mr = Reader::new(model_bytes);
         model.load_state(&mut mr)?;
         mr.finish()?;

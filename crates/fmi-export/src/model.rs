@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use super::logger::Logger;
-use super::state::{Reader, Writer};
+use super::state::{Reader, StateError, Writer};
 use super::values::Values;
 use super::variables::{ValueRef, Variable};
 
@@ -51,15 +51,18 @@ pub trait Model: Send {
         known: ValueRef,
     ) -> Option<f64>;
 
-    /// Appends the model's internal state (everything not in `values`) to `w`. Include a version
-    /// byte of your own so later formats can still read old states.
+    /// Appends the model's internal state (everything not in `values`) to `w`: a version byte of
+    /// the model's own and the fields its [`persistent!`](crate::persistent!) declaration lists
+    /// ([`crate::state::save_versioned`]). The layer calls [`Model::complete_outputs`] with
+    /// `None` first, so nothing is pending.
     fn save_state(&self, w: &mut Writer);
 
-    /// Restores what `save_state` wrote.
-    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), String>;
+    /// Restores what `save_state` wrote ([`crate::state::load_versioned`]) into an instance
+    /// freshly made by the model's `create`.
+    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), StateError>;
 }
 
-/// A model failure reported by `initialize` or `step`.
+/// A model failure reported by `create`, `initialize` or `step`.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{message}")]
 pub struct ModelError {
@@ -154,5 +157,5 @@ pub struct ModelInfo {
 #[derive(Debug, Clone, Copy)]
 pub struct ModelEntry {
     pub info: ModelInfo,
-    pub create: fn(&ModelContext) -> Result<Box<dyn Model>, String>,
+    pub create: fn(&ModelContext) -> Result<Box<dyn Model>, ModelError>,
 }

@@ -2,10 +2,12 @@
 //!
 //! The export layer owns this store: it fills it with start values, writes what the importer sets
 //! (after all checks) and reads what it gets. Models read parameters and inputs from it and write
-//! their outputs into it. Indexing by value reference keeps model code free of lookups; each type has
+//! their outputs into it, through the typed handles of their declaration ([`Values::get`],
+//! [`Values::set`]). Indexing by value reference keeps model code free of lookups; each type has
 //! its own vector, sized to the largest value reference in the table (unused slots stay zero).
 
-use super::variables::{Start, ValueRef, Variable, TIME_VR};
+use super::state::StateError;
+use super::variables::{Scalar, Start, ValueRef, Var, VarType, Variable, TIME_VR};
 
 /// Variable values of one instance.
 #[derive(Clone, Debug, PartialEq)]
@@ -50,27 +52,51 @@ impl Values {
         self.f64s[TIME_VR as usize] = t;
     }
 
-    pub fn f64(&self, vr: ValueRef) -> f64 {
+    /// The value of `var` (typed: a `Var<f64>` reads as `f64` only).
+    #[inline]
+    pub fn get<T: Scalar>(&self, var: Var<T>) -> T {
+        T::slots(self)[var.vr() as usize]
+    }
+
+    /// Writes the value of `var` (typed like [`Values::get`]).
+    #[inline]
+    pub fn set<T: Scalar>(&mut self, var: Var<T>, x: T) {
+        T::slots_mut(self)[var.vr() as usize] = x;
+    }
+
+    /// The bits of `v`'s value, read as the type `v` declares (cache keys over a whole table).
+    pub fn bits(&self, v: &Variable) -> u64 {
+        match v.ty {
+            VarType::Float64 => self.f64(v.vr).to_bits(),
+            VarType::Int32 => u64::from(self.i32(v.vr) as u32),
+            VarType::Boolean => u64::from(self.bool(v.vr)),
+        }
+    }
+
+    // By value reference, for the export layer, which has checked each value reference's
+    // type against the table before it reads or writes.
+
+    pub(crate) fn f64(&self, vr: ValueRef) -> f64 {
         self.f64s[vr as usize]
     }
 
-    pub fn set_f64(&mut self, vr: ValueRef, x: f64) {
+    pub(crate) fn set_f64(&mut self, vr: ValueRef, x: f64) {
         self.f64s[vr as usize] = x;
     }
 
-    pub fn i32(&self, vr: ValueRef) -> i32 {
+    pub(crate) fn i32(&self, vr: ValueRef) -> i32 {
         self.i32s[vr as usize]
     }
 
-    pub fn set_i32(&mut self, vr: ValueRef, x: i32) {
+    pub(crate) fn set_i32(&mut self, vr: ValueRef, x: i32) {
         self.i32s[vr as usize] = x;
     }
 
-    pub fn bool(&self, vr: ValueRef) -> bool {
+    pub(crate) fn bool(&self, vr: ValueRef) -> bool {
         self.bools[vr as usize]
     }
 
-    pub fn set_bool(&mut self, vr: ValueRef, x: bool) {
+    pub(crate) fn set_bool(&mut self, vr: ValueRef, x: bool) {
         self.bools[vr as usize] = x;
     }
 
@@ -87,13 +113,13 @@ impl Values {
     }
 
     /// Reads what [`Values::write`] wrote, into a store of the same shape.
-    pub(crate) fn read(&mut self, r: &mut super::state::Reader<'_>) -> Result<(), String> {
+    pub(crate) fn read(&mut self, r: &mut super::state::Reader<'_>) -> Result<(), StateError> {
         let len = r.u32()? as usize;
         if len != self.f64s.len() {
-            return Err(format!(
-                "state holds {len} value slots, this model has {}",
-                self.f64s.len()
-            ));
+            return Err(StateError::ValueSlots {
+                found: len,
+                expected: self.f64s.len(),
+            });
         }
         for x in &mut self.f64s {
             *x = r.f64()?;
@@ -102,12 +128,38 @@ impl Values {
             *x = r.i32()?;
         }
         for x in &mut self.bools {
-            *x = match r.u8()? {
-                0 => false,
-                1 => true,
-                b => return Err(format!("invalid Boolean byte {b}")),
-            };
+            *x = r.bool()?;
         }
         Ok(())
+    }
+}
+
+impl Scalar for f64 {
+    const TYPE: VarType = VarType::Float64;
+    fn slots(values: &Values) -> &[f64] {
+        &values.f64s
+    }
+    fn slots_mut(values: &mut Values) -> &mut [f64] {
+        &mut values.f64s
+    }
+}
+
+impl Scalar for i32 {
+    const TYPE: VarType = VarType::Int32;
+    fn slots(values: &Values) -> &[i32] {
+        &values.i32s
+    }
+    fn slots_mut(values: &mut Values) -> &mut [i32] {
+        &mut values.i32s
+    }
+}
+
+impl Scalar for bool {
+    const TYPE: VarType = VarType::Boolean;
+    fn slots(values: &Values) -> &[bool] {
+        &values.bools
+    }
+    fn slots_mut(values: &mut Values) -> &mut [bool] {
+        &mut values.bools
     }
 }

@@ -36,40 +36,10 @@
 use std::f64::consts::PI;
 
 use prrr_fmi_export::model::{DefaultExperiment, ModelContext, ModelEntry, ModelInfo, Resource};
-use prrr_fmi_export::state::{Reader, Writer};
+use prrr_fmi_export::state::{self, Reader, StateError, Writer};
 use prrr_fmi_export::units;
-use prrr_fmi_export::{Causality, Logger, Model, ModelError, ValueRef, Values, Variable};
-
-/// Value references of the drive's variables.
-pub mod vr {
-    use prrr_fmi_export::ValueRef;
-    pub const POSITION_REF: ValueRef = 1;
-    pub const VELOCITY_FF: ValueRef = 2;
-    pub const POSITION_MEAS: ValueRef = 10;
-    pub const POSITION: ValueRef = 11;
-    pub const VELOCITY: ValueRef = 12;
-    pub const TORQUE: ValueRef = 13;
-    pub const FOLLOWING_ERROR: ValueRef = 14;
-    pub const ENCODER_COUNT: ValueRef = 15;
-    pub const SATURATED: ValueRef = 16;
-    pub const MOTOR_POSITION: ValueRef = 17;
-    pub const AXIS_KIND: ValueRef = 20;
-    pub const INERTIA: ValueRef = 21;
-    pub const VISCOUS_FRICTION: ValueRef = 22;
-    pub const COULOMB_FRICTION: ValueRef = 23;
-    pub const COULOMB_VELOCITY: ValueRef = 24;
-    pub const BACKLASH: ValueRef = 25;
-    pub const EFFORT_LIMIT: ValueRef = 26;
-    pub const POSITION_GAIN: ValueRef = 27;
-    pub const VELOCITY_BANDWIDTH: ValueRef = 28;
-    pub const INTEGRAL_TIME: ValueRef = 29;
-    pub const COUNTS_PER_REV: ValueRef = 30;
-    pub const COUNTS_PER_METRE: ValueRef = 31;
-    pub const INTERNAL_STEP: ValueRef = 32;
-    pub const INITIAL_POSITION: ValueRef = 33;
-    pub const POSITION_MODULO: ValueRef = 34;
-    pub const ENCODER_QUANTUM: ValueRef = 40;
-}
+use prrr_fmi_export::variables::Decl;
+use prrr_fmi_export::{Causality, Logger, Model, ModelError, ValueRef, Values};
 
 use Causality::{CalculatedParameter as Calc, Input, Output, Parameter};
 
@@ -82,141 +52,111 @@ const AXIS_RANGE: f64 = 1e10;
 /// step is refused with Discard before anything changes, so the master can retry smaller.
 pub const MAX_INTERNAL_STEPS_PER_CALL: u64 = 1_000_000;
 
-/// The variable table (the drive's whole interface).
-pub const VARIABLES: &[Variable] = &[
-    Variable::float64(
-        vr::POSITION_REF,
+prrr_fmi_export::variables! {
+    /// The variable table (the drive's whole interface).
+    pub const VARIABLES;
+    /// Typed handles of the drive's variables.
+    pub mod vr;
+    POSITION_REF: f64 = Decl::float64(
         "position_ref",
         Input,
         "Commanded position [rad | m]; |position_ref| <= 1e10, beyond any encoder's Int32 count",
     )
     .start(0.0)
-    .range(-AXIS_RANGE, AXIS_RANGE),
-    Variable::float64(
-        vr::VELOCITY_FF,
+    .range(-AXIS_RANGE, AXIS_RANGE);
+    VELOCITY_FF: f64 = Decl::float64(
         "velocity_ff",
         Input,
         "Velocity feed-forward [rad/s | m/s]; |velocity_ff| <= 1e10",
     )
     .start(0.0)
-    .range(-AXIS_RANGE, AXIS_RANGE),
-    Variable::float64(
-        vr::POSITION_MEAS,
+    .range(-AXIS_RANGE, AXIS_RANGE);
+    @ 10
+    POSITION_MEAS: f64 = Decl::float64(
         "position_meas",
         Output,
         "Encoder position (quantised) [rad | m]",
-    ),
-    Variable::float64(
-        vr::POSITION,
+    );
+    POSITION: f64 = Decl::float64(
         "position",
         Output,
         "True joint position, after backlash [rad | m]",
-    ),
-    Variable::float64(
-        vr::VELOCITY,
-        "velocity",
-        Output,
-        "Motor velocity [rad/s | m/s]",
-    ),
-    Variable::float64(
-        vr::TORQUE,
+    );
+    VELOCITY: f64 = Decl::float64("velocity", Output, "Motor velocity [rad/s | m/s]");
+    TORQUE: f64 = Decl::float64(
         "torque",
         Output,
         "Actuator effort applied in the last internal step [N.m | N]",
-    ),
-    Variable::float64(
-        vr::FOLLOWING_ERROR,
+    );
+    FOLLOWING_ERROR: f64 = Decl::float64(
         "following_error",
         Output,
         "position_ref - position_meas (modulo position_modulo when set) [rad | m]",
     )
-    .depends_on(&[vr::POSITION_REF]),
-    Variable::int32(
-        vr::ENCODER_COUNT,
+    .depends_on(&[vr::POSITION_REF.vr()]);
+    ENCODER_COUNT: i32 = Decl::int32(
         "encoder_count",
         Output,
         "Encoder count since homing at position 0",
-    ),
-    Variable::boolean(
-        vr::SATURATED,
-        "saturated",
-        Output,
-        "Effort limited in the last internal step",
-    ),
-    Variable::float64(
-        vr::MOTOR_POSITION,
+    );
+    SATURATED: bool = Decl::boolean("saturated", Output, "Effort limited in the last internal step");
+    MOTOR_POSITION: f64 = Decl::float64(
         "motor_position",
         Output,
         "True motor position, before backlash [rad | m]",
-    ),
-    Variable::int32(
-        vr::AXIS_KIND,
+    );
+    @ 20
+    AXIS_KIND: i32 = Decl::int32(
         "axis_kind",
         Parameter,
         "0 = rotary joint (rad, N.m, kg.m2), 1 = linear axis (m, N, kg)",
     )
-    .start_i32(0)
-    .range(0.0, 1.0),
-    Variable::float64(
-        vr::INERTIA,
-        "inertia",
-        Parameter,
-        "Moving inertia at the axis [kg.m2 | kg]",
-    )
-    .start(0.05)
-    .range(1e-9, 1e6),
-    Variable::float64(
-        vr::VISCOUS_FRICTION,
+    .start(0)
+    .range(0, 1);
+    INERTIA: f64 = Decl::float64("inertia", Parameter, "Moving inertia at the axis [kg.m2 | kg]")
+        .start(0.05)
+        .range(1e-9, 1e6);
+    VISCOUS_FRICTION: f64 = Decl::float64(
         "viscous_friction",
         Parameter,
         "Viscous friction coefficient [N.m.s/rad | N.s/m]",
     )
     .start(0.01)
-    .range(0.0, 1e9),
-    Variable::float64(
-        vr::COULOMB_FRICTION,
+    .range(0.0, 1e9);
+    COULOMB_FRICTION: f64 = Decl::float64(
         "coulomb_friction",
         Parameter,
         "Coulomb friction effort [N.m | N]",
     )
     .start(0.2)
-    .range(0.0, 1e9),
-    Variable::float64(
-        vr::COULOMB_VELOCITY,
+    .range(0.0, 1e9);
+    COULOMB_VELOCITY: f64 = Decl::float64(
         "coulomb_velocity",
         Parameter,
         "Velocity scale of the smooth Coulomb friction tanh(v/v_s) [rad/s | m/s]",
     )
     .start(0.01)
-    .range(1e-9, 1e6),
-    Variable::float64(
-        vr::BACKLASH,
+    .range(1e-9, 1e6);
+    BACKLASH: f64 = Decl::float64(
         "backlash",
         Parameter,
         "Backlash (total play) between motor and joint; 0 = none [rad | m]",
     )
     .start(0.0)
-    .range(0.0, 1e3),
-    Variable::float64(
-        vr::EFFORT_LIMIT,
+    .range(0.0, 1e3);
+    EFFORT_LIMIT: f64 = Decl::float64(
         "effort_limit",
         Parameter,
         "Actuator saturation |torque| <= effort_limit [N.m | N]",
     )
     .start(40.0)
-    .range(1e-9, 1e9),
-    Variable::float64(
-        vr::POSITION_GAIN,
-        "position_gain",
-        Parameter,
-        "Position loop gain k_p",
-    )
-    .tunable()
-    .start(30.0)
-    .range(0.0, 1e4)
-    .unit(&units::PER_S),
-    Variable::float64(
-        vr::VELOCITY_BANDWIDTH,
+    .range(1e-9, 1e9);
+    POSITION_GAIN: f64 = Decl::float64("position_gain", Parameter, "Position loop gain k_p")
+        .tunable()
+        .start(30.0)
+        .range(0.0, 1e4)
+        .unit(&units::PER_S);
+    VELOCITY_BANDWIDTH: f64 = Decl::float64(
         "velocity_bandwidth",
         Parameter,
         "Velocity loop bandwidth w_v (gain K_v = inertia * w_v)",
@@ -224,9 +164,8 @@ pub const VARIABLES: &[Variable] = &[
     .tunable()
     .start(500.0)
     .range(0.0, 1e6)
-    .unit(&units::PER_S),
-    Variable::float64(
-        vr::INTEGRAL_TIME,
+    .unit(&units::PER_S);
+    INTEGRAL_TIME: f64 = Decl::float64(
         "integral_time",
         Parameter,
         "Velocity loop integral time T_i",
@@ -234,55 +173,50 @@ pub const VARIABLES: &[Variable] = &[
     .tunable()
     .start(0.01)
     .range(1e-6, 1e6)
-    .unit(&units::S),
-    Variable::int32(
-        vr::COUNTS_PER_REV,
+    .unit(&units::S);
+    COUNTS_PER_REV: i32 = Decl::int32(
         "counts_per_rev",
         Parameter,
         "Encoder counts per revolution (rotary axis; 3600 = 0.1 deg)",
     )
-    .start_i32(3600)
-    .range(1.0, 2_147_483_647.0),
-    Variable::int32(
-        vr::COUNTS_PER_METRE,
+    .start(3600)
+    .range(1, i32::MAX);
+    COUNTS_PER_METRE: i32 = Decl::int32(
         "counts_per_metre",
         Parameter,
         "Encoder counts per metre (linear axis; 100000 = 10 um)",
     )
-    .start_i32(100_000)
-    .range(1.0, 2_147_483_647.0),
-    Variable::float64(
-        vr::INTERNAL_STEP,
+    .start(100_000)
+    .range(1, i32::MAX);
+    INTERNAL_STEP: f64 = Decl::float64(
         "internal_step",
         Parameter,
         "Fixed internal integration and control step; one doStep performs at most 1000000 internal steps (larger communication steps are discarded: retry smaller)",
     )
     .start(1e-4)
     .range(1e-7, 1e-2)
-    .unit(&units::S),
-    Variable::float64(
-        vr::INITIAL_POSITION,
+    .unit(&units::S);
+    INITIAL_POSITION: f64 = Decl::float64(
         "initial_position",
         Parameter,
         "Motor and joint position at the start time [rad | m]; it must lie within the encoder's Int32 count range",
     )
     .start(0.0)
-    .range(-AXIS_RANGE, AXIS_RANGE),
-    Variable::float64(
-        vr::POSITION_MODULO,
+    .range(-AXIS_RANGE, AXIS_RANGE);
+    POSITION_MODULO: f64 = Decl::float64(
         "position_modulo",
         Parameter,
         "Modulo axis: the position error is taken in (-m/2, m/2] of this span, so a reference given as an angle in one turn (2*pi) is reached the short way across the wrap; 0 = off, else at least encoder_quantum [rad | m]",
     )
     .start(0.0)
-    .range(0.0, AXIS_RANGE),
-    Variable::float64(
-        vr::ENCODER_QUANTUM,
+    .range(0.0, AXIS_RANGE);
+    @ 40
+    ENCODER_QUANTUM: f64 = Decl::float64(
         "encoder_quantum",
         Calc,
         "Position quantum of the encoder, 2*pi/counts_per_rev or 1/counts_per_metre [rad | m]",
-    ),
-];
+    );
+}
 
 const README: &str = "prrr drive FMU\n\
 \n\
@@ -313,7 +247,7 @@ pub const ENTRY: ModelEntry = ModelEntry {
     create,
 };
 
-fn create(ctx: &ModelContext) -> Result<Box<dyn Model>, String> {
+fn create(ctx: &ModelContext) -> Result<Box<dyn Model>, ModelError> {
     Ok(Box::new(Drive {
         readme_found: ctx.read_resource("README.txt").is_ok(),
         ..Drive::default()
@@ -349,33 +283,33 @@ type TunableKey = [u64; 3];
 
 fn tunable_key(v: &Values) -> TunableKey {
     [
-        v.f64(vr::POSITION_GAIN).to_bits(),
-        v.f64(vr::VELOCITY_BANDWIDTH).to_bits(),
-        v.f64(vr::INTEGRAL_TIME).to_bits(),
+        v.get(vr::POSITION_GAIN).to_bits(),
+        v.get(vr::VELOCITY_BANDWIDTH).to_bits(),
+        v.get(vr::INTEGRAL_TIME).to_bits(),
     ]
 }
 
 impl Params {
     fn read(v: &Values) -> Self {
-        let inertia = v.f64(vr::INERTIA);
+        let inertia = v.get(vr::INERTIA);
         Params {
             inertia,
-            viscous: v.f64(vr::VISCOUS_FRICTION),
-            coulomb: v.f64(vr::COULOMB_FRICTION),
-            coulomb_velocity: v.f64(vr::COULOMB_VELOCITY),
-            backlash: v.f64(vr::BACKLASH),
-            limit: v.f64(vr::EFFORT_LIMIT),
-            kp: v.f64(vr::POSITION_GAIN),
-            kv: inertia * v.f64(vr::VELOCITY_BANDWIDTH),
-            ti: v.f64(vr::INTEGRAL_TIME),
-            dt: v.f64(vr::INTERNAL_STEP),
+            viscous: v.get(vr::VISCOUS_FRICTION),
+            coulomb: v.get(vr::COULOMB_FRICTION),
+            coulomb_velocity: v.get(vr::COULOMB_VELOCITY),
+            backlash: v.get(vr::BACKLASH),
+            limit: v.get(vr::EFFORT_LIMIT),
+            kp: v.get(vr::POSITION_GAIN),
+            kv: inertia * v.get(vr::VELOCITY_BANDWIDTH),
+            ti: v.get(vr::INTEGRAL_TIME),
+            dt: v.get(vr::INTERNAL_STEP),
             quantum: quantum(v),
             inv_quantum: 1.0 / quantum(v),
-            modulo: v.f64(vr::POSITION_MODULO),
+            modulo: v.get(vr::POSITION_MODULO),
             inv_inertia: 1.0 / inertia,
-            inv_dt: 1.0 / v.f64(vr::INTERNAL_STEP),
-            inv_ti: 1.0 / v.f64(vr::INTEGRAL_TIME),
-            inv_coulomb_velocity: 1.0 / v.f64(vr::COULOMB_VELOCITY),
+            inv_dt: 1.0 / v.get(vr::INTERNAL_STEP),
+            inv_ti: 1.0 / v.get(vr::INTEGRAL_TIME),
+            inv_coulomb_velocity: 1.0 / v.get(vr::COULOMB_VELOCITY),
         }
     }
 
@@ -494,10 +428,10 @@ fn recount(count: f64, position: f64, q: f64, inv_q: f64) -> f64 {
 }
 
 fn quantum(v: &Values) -> f64 {
-    if v.i32(vr::AXIS_KIND) == 0 {
-        2.0 * PI / f64::from(v.i32(vr::COUNTS_PER_REV))
+    if v.get(vr::AXIS_KIND) == 0 {
+        2.0 * PI / f64::from(v.get(vr::COUNTS_PER_REV))
     } else {
-        1.0 / f64::from(v.i32(vr::COUNTS_PER_METRE))
+        1.0 / f64::from(v.get(vr::COUNTS_PER_METRE))
     }
 }
 
@@ -525,6 +459,20 @@ pub struct Drive {
 
 /// Version of the drive's state bytes.
 const STATE_VERSION: u8 = 1;
+
+// The state: what the internal step integrates and the grid index. The encoder count and the
+// checked parameters are recomputed from the restored values on the next step.
+prrr_fmi_export::persistent!(Drive {
+    motor_position,
+    velocity,
+    joint_position,
+    integral,
+    effort,
+    saturated,
+    steps,
+    start_time,
+    ..
+});
 
 /// Whether an encoder count fits the Int32 output `encoder_count` (false for NaN).
 fn in_count_range(count: f64) -> bool {
@@ -614,24 +562,24 @@ impl Drive {
             }
         };
         let measured = count * q;
-        v.set_f64(vr::ENCODER_QUANTUM, q);
-        v.set_f64(vr::POSITION_MEAS, measured);
-        v.set_f64(vr::POSITION, self.joint_position);
-        v.set_f64(vr::MOTOR_POSITION, self.motor_position);
-        v.set_f64(vr::VELOCITY, self.velocity);
-        v.set_f64(vr::TORQUE, self.effort);
-        v.set_f64(
+        v.set(vr::ENCODER_QUANTUM, q);
+        v.set(vr::POSITION_MEAS, measured);
+        v.set(vr::POSITION, self.joint_position);
+        v.set(vr::MOTOR_POSITION, self.motor_position);
+        v.set(vr::VELOCITY, self.velocity);
+        v.set(vr::TORQUE, self.effort);
+        v.set(
             vr::FOLLOWING_ERROR,
             position_error(
-                v.f64(vr::POSITION_REF) - measured,
-                v.f64(vr::POSITION_MODULO),
+                v.get(vr::POSITION_REF) - measured,
+                v.get(vr::POSITION_MODULO),
             ),
         );
-        v.set_i32(
+        v.set(
             vr::ENCODER_COUNT,
             count.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32,
         );
-        v.set_bool(vr::SATURATED, self.saturated);
+        v.set(vr::SATURATED, self.saturated);
     }
 }
 
@@ -639,7 +587,7 @@ impl Model for Drive {
     fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), ModelError> {
         let p = Params::read(v);
         p.check()?;
-        let x0 = v.f64(vr::INITIAL_POSITION);
+        let x0 = v.get(vr::INITIAL_POSITION);
         *self = Drive {
             motor_position: x0,
             joint_position: x0,
@@ -672,7 +620,7 @@ impl Model for Drive {
 
     fn step(&mut self, v: &mut Values, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
         let p = self.params(v)?;
-        let (r, vff) = (v.f64(vr::POSITION_REF), v.f64(vr::VELOCITY_FF));
+        let (r, vff) = (v.get(vr::POSITION_REF), v.get(vr::VELOCITY_FF));
         let target = floor((t + h - self.start_time) * p.inv_dt + 1e-6);
         // Saturating: a target beyond u64 (h of 1e300 s) is u64::MAX.
         let target = if target > 0.0 { target as u64 } else { 0 };
@@ -696,16 +644,19 @@ impl Model for Drive {
     }
 
     fn partial_derivative(&self, _v: &Values, unknown: ValueRef, known: ValueRef) -> Option<f64> {
-        let is_input = matches!(known, vr::POSITION_REF | vr::VELOCITY_FF);
-        let continuous_output = matches!(
-            unknown,
-            vr::POSITION_MEAS
-                | vr::POSITION
-                | vr::MOTOR_POSITION
-                | vr::VELOCITY
-                | vr::TORQUE
-                | vr::FOLLOWING_ERROR
-        );
+        let is_input = [vr::POSITION_REF, vr::VELOCITY_FF]
+            .iter()
+            .any(|i| *i == known);
+        let continuous_output = [
+            vr::POSITION_MEAS,
+            vr::POSITION,
+            vr::MOTOR_POSITION,
+            vr::VELOCITY,
+            vr::TORQUE,
+            vr::FOLLOWING_ERROR,
+        ]
+        .iter()
+        .any(|o| *o == unknown);
         if !(is_input && continuous_output) {
             return None;
         }
@@ -721,44 +672,29 @@ impl Model for Drive {
     }
 
     fn save_state(&self, w: &mut Writer) {
-        w.u8(STATE_VERSION);
-        w.f64(self.motor_position);
-        w.f64(self.velocity);
-        w.f64(self.joint_position);
-        w.f64(self.integral);
-        w.f64(self.effort);
-        w.bool(self.saturated);
-        w.u64(self.steps);
-        w.f64(self.start_time);
+        state::save_versioned(STATE_VERSION, self, w);
     }
 
-    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), String> {
-        let version = r.u8()?;
-        if version != STATE_VERSION {
-            return Err(format!(
-                "drive state version {version}, expected {STATE_VERSION}"
-            ));
-        }
-        self.motor_position = r.f64()?;
-        self.velocity = r.f64()?;
-        self.joint_position = r.f64()?;
-        self.integral = r.f64()?;
-        self.effort = r.f64()?;
-        self.saturated = r.bool()?;
-        self.steps = r.u64()?;
-        self.start_time = r.f64()?;
-        self.params = None;
+    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), StateError> {
+        let restored: Drive = state::load_versioned("drive", STATE_VERSION, r)?;
         let fields = [
-            self.motor_position,
-            self.velocity,
-            self.joint_position,
-            self.integral,
-            self.effort,
-            self.start_time,
+            restored.motor_position,
+            restored.velocity,
+            restored.joint_position,
+            restored.integral,
+            restored.effort,
+            restored.start_time,
         ];
         if fields.iter().any(|x| !x.is_finite()) {
-            return Err("drive state holds a non-finite value".into());
+            return Err(StateError::Invalid(
+                "drive state holds a non-finite value".into(),
+            ));
         }
+        // The resource check belongs to this instance, not to the one that saved.
+        *self = Drive {
+            readme_found: self.readme_found,
+            ..restored
+        };
         Ok(())
     }
 }

@@ -1,6 +1,7 @@
 //! The manipulator's parameters, read from the value store and validated into typed values; every
 //! refusal names the FMU variable.
 
+use prrr_fmi_export::variables::Var;
 use prrr_fmi_export::{ModelError, Values};
 use prrr_kinematics::{Branch, Geometry, GeometryParams, JointErrors, Point, WorkingMode};
 use prrr_planning::criterion::Criterion;
@@ -49,55 +50,55 @@ fn refuse(message: String) -> ModelError {
 impl Config {
     /// Reads and validates the parameters.
     pub fn read(v: &Values) -> Result<Self, ModelError> {
-        let operating_mode = match v.i32(vr::OPERATING_MODE) {
+        let operating_mode = match v.get(vr::OPERATING_MODE) {
             0 => OperatingMode::Trajectory,
             _ => OperatingMode::Follow,
         };
-        let criterion = match v.i32(vr::CRITERION) {
+        let criterion = match v.get(vr::CRITERION) {
             0 => None,
             1 => Some(Criterion::Dexterity),
             _ => Some(Criterion::Gain),
         };
-        let delta_source = match v.i32(vr::DELTA_SOURCE) {
+        let delta_source = match v.get(vr::DELTA_SOURCE) {
             0 => DeltaSource::Input,
             1 => DeltaSource::Hold,
             _ => DeltaSource::Switched,
         };
         let mut branches = [Branch::Positive; 3];
         for (k, b) in branches.iter_mut().enumerate() {
-            *b = Branch::from_sign(i64::from(v.i32(vr::MODE[k]))).ok_or_else(|| {
+            *b = Branch::from_sign(i64::from(v.get(vr::MODE[k]))).ok_or_else(|| {
                 refuse(format!(
                     "mode{} must be +1 or -1, got {}",
                     k + 1,
-                    v.i32(vr::MODE[k])
+                    v.get(vr::MODE[k])
                 ))
             })?;
         }
         let prismatic_error = if criterion.is_none() {
             0.0
         } else {
-            v.f64(vr::DDELTA)
+            v.get(vr::DDELTA)
         };
         let errors = JointErrors::new([
-            v.f64(vr::DTHETA[0]),
-            v.f64(vr::DTHETA[1]),
-            v.f64(vr::DTHETA[2]),
+            v.get(vr::DTHETA[0]),
+            v.get(vr::DTHETA[1]),
+            v.get(vr::DTHETA[2]),
             prismatic_error,
         ])
         .map_err(|e| refuse(format!("joint errors: {e}")))?;
         let point =
-            |refs: &[u32; 6], i: usize| Point::new(v.f64(refs[2 * i]), v.f64(refs[2 * i + 1]));
+            |refs: &[Var<f64>; 6], i: usize| Point::new(v.get(refs[2 * i]), v.get(refs[2 * i + 1]));
         let params = GeometryParams {
             base: std::array::from_fn(|i| point(&vr::BASE, i)),
             platform: std::array::from_fn(|i| point(&vr::PLATFORM, i)),
-            proximal: std::array::from_fn(|i| v.f64(vr::LINKS[2 * i])),
-            distal: std::array::from_fn(|i| v.f64(vr::LINKS[2 * i + 1])),
-            alpha: v.f64(vr::ALPHA),
-            delta_min: v.f64(vr::DELTA_MIN),
-            delta_max: v.f64(vr::DELTA_MAX),
+            proximal: std::array::from_fn(|i| v.get(vr::LINKS[2 * i])),
+            distal: std::array::from_fn(|i| v.get(vr::LINKS[2 * i + 1])),
+            alpha: v.get(vr::ALPHA),
+            delta_min: v.get(vr::DELTA_MIN),
+            delta_max: v.get(vr::DELTA_MAX),
         };
         let geometry = Geometry::new(params).map_err(|e| refuse(format!("geometry: {e}")))?;
-        let delta_hold = v.f64(vr::DELTA_HOLD);
+        let delta_hold = v.get(vr::DELTA_HOLD);
         if operating_mode == OperatingMode::Follow
             && delta_source == DeltaSource::Hold
             && !(params.delta_min..=params.delta_max).contains(&delta_hold)
@@ -107,29 +108,29 @@ impl Config {
                 params.delta_min, params.delta_max
             )));
         }
-        let n = (v.i32(vr::N_CORNERS).max(3) as usize).min(MAX_CORNERS);
+        let n = (v.get(vr::N_CORNERS).max(3) as usize).min(MAX_CORNERS);
         let corners = (0..n)
-            .map(|k| Point::new(v.f64(vr::CORNERS[2 * k]), v.f64(vr::CORNERS[2 * k + 1])))
+            .map(|k| Point::new(v.get(vr::CORNERS[2 * k]), v.get(vr::CORNERS[2 * k + 1])))
             .collect();
         Ok(Config {
             operating_mode,
             criterion,
             delta_source,
             delta_hold,
-            use_measured: v.bool(vr::USE_MEASURED),
-            compute_nonlinear: v.bool(vr::COMPUTE_NONLINEAR),
+            use_measured: v.get(vr::USE_MEASURED),
+            compute_nonlinear: v.get(vr::COMPUTE_NONLINEAR),
             mode: WorkingMode(branches),
             errors,
             geometry,
             corners,
-            trajectory_phi: v.f64(vr::TRAJECTORY_PHI),
+            trajectory_phi: v.get(vr::TRAJECTORY_PHI),
             limits: MotionLimits {
-                speed: v.f64(vr::SPEED),
-                acceleration: v.f64(vr::ACCELERATION),
-                delta_speed: v.f64(vr::DELTA_SPEED),
-                delta_acceleration: v.f64(vr::DELTA_ACCELERATION),
+                speed: v.get(vr::SPEED),
+                acceleration: v.get(vr::ACCELERATION),
+                delta_speed: v.get(vr::DELTA_SPEED),
+                delta_acceleration: v.get(vr::DELTA_ACCELERATION),
             },
-            samples_per_side: v.i32(vr::SAMPLES_PER_SIDE).max(2) as usize,
+            samples_per_side: v.get(vr::SAMPLES_PER_SIDE).max(2) as usize,
         })
     }
 }

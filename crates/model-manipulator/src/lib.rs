@@ -30,7 +30,7 @@ pub mod timeline;
 pub mod variables;
 
 use prrr_fmi_export::model::{DefaultExperiment, ModelContext, ModelEntry, ModelInfo, Resource};
-use prrr_fmi_export::Model;
+use prrr_fmi_export::{Model, ModelError};
 
 pub use model::Manipulator;
 
@@ -66,6 +66,6 @@ pub const ENTRY: ModelEntry = ModelEntry {
 /// checks it against `cycle_time`.
 pub const DEFAULT_CYCLE_TIME: f64 = 19.85;
 
-fn create(_ctx: &ModelContext) -> Result<Box<dyn Model>, String> {
+fn create(_ctx: &ModelContext) -> Result<Box<dyn Model>, ModelError> {
     Ok(Box::new(Manipulator::default()))
 }

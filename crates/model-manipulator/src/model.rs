@@ -2,8 +2,9 @@
 
 use nalgebra::{Matrix3x4, Vector3};
 
-use prrr_fmi_export::state::{Reader, Writer};
-use prrr_fmi_export::{Logger, Model, ModelError, ValueRef, Values};
+use prrr_fmi_export::state::{self, Reader, StateError, Writer};
+use prrr_fmi_export::variables::Var;
+use prrr_fmi_export::{persistent, Logger, Model, ModelError, ValueRef, Values};
 use prrr_kinematics::{
     forward_kinematics, forward_kinematics_near, linear_bound, nonlinear_worst_case, Evaluation,
     ForwardError, ForwardSolution, Indices, InverseSolution, Jacobian, Point, Pose, PoseEvaluator,
@@ -18,8 +19,9 @@ use super::motion::TrapezoidalMove;
 use super::timeline::{MotionLimits, Timeline};
 use super::variables::{vr, MAX_CORNERS, VARIABLES};
 
-/// Version of the manipulator's state bytes.
-const STATE_VERSION: u8 = 3;
+/// Version of the manipulator's state bytes (4: the fields of [`persistent!`] below, in
+/// their order; 3 kept the warning flags last).
+const STATE_VERSION: u8 = 4;
 
 /// A δ switch in progress (follow mode): a trapezoidal move from `from` to `to` starting at `start`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,19 +89,19 @@ impl Held {
     }
 
     /// Computes whatever of the on-demand outputs `wanted` names is pending and writes it.
-    fn complete(&mut self, c: &Config, v: &mut Values, wanted: impl Fn(&[ValueRef]) -> bool) {
+    fn complete(&mut self, c: &Config, v: &mut Values, wanted: impl Fn(&[Var<f64>]) -> bool) {
         if self.indices_pending.is_some() && wanted(&[vr::KAPPA, vr::ETA, vr::GAMMA]) {
             [self.kappa, self.eta, self.gamma] = self.indices_now();
             self.indices_pending = None;
-            v.set_f64(vr::KAPPA, unbounded_as_max(self.kappa));
-            v.set_f64(vr::ETA, self.eta);
-            v.set_f64(vr::GAMMA, unbounded_as_max(self.gamma));
+            v.set(vr::KAPPA, unbounded_as_max(self.kappa));
+            v.set(vr::ETA, self.eta);
+            v.set(vr::GAMMA, unbounded_as_max(self.gamma));
         }
         if self.nonlinear_pending.is_some() && wanted(&[vr::NL_ERR_XY, vr::NL_ERR_PHI]) {
             self.nonlinear = self.nonlinear_now(c);
             self.nonlinear_pending = None;
-            v.set_f64(vr::NL_ERR_XY, unbounded_as_max(self.nonlinear[0]));
-            v.set_f64(vr::NL_ERR_PHI, unbounded_as_max(self.nonlinear[1]));
+            v.set(vr::NL_ERR_XY, unbounded_as_max(self.nonlinear[0]));
+            v.set(vr::NL_ERR_PHI, unbounded_as_max(self.nonlinear[1]));
         }
     }
 
@@ -159,11 +161,11 @@ struct Follow {
 impl Follow {
     /// The desired pose from the inputs and δ from the configured source, at time `t`.
     fn command(&mut self, c: &Config, v: &Values, t: f64, log: Option<&Logger>) -> Command {
-        let pose = Pose::new(v.f64(vr::X_REF), v.f64(vr::Y_REF), v.f64(vr::PHI_REF));
+        let pose = Pose::new(v.get(vr::X_REF), v.get(vr::Y_REF), v.get(vr::PHI_REF));
         let (delta, switch_rate, switching) = match c.delta_source {
             DeltaSource::Hold => (c.delta_hold, 0.0, false),
             DeltaSource::Input => {
-                let cmd = v.f64(vr::DELTA_CMD);
+                let cmd = v.get(vr::DELTA_CMD);
                 let (lo, hi) = c.geometry.delta_range();
                 if (lo..=hi).contains(&cmd) {
                     self.delta_warned = false;
@@ -208,7 +210,7 @@ impl Follow {
     /// Starts a δ switch when `switch_request` was incremented (delta_source = 2): optimises δ for
     /// the segment from the current pose to (target_x, target_y). Returns whether it optimised.
     fn handle_switch_request(&mut self, c: &Config, v: &Values, t: f64, log: &Logger) -> bool {
-        let request = v.i32(vr::SWITCH_REQUEST);
+        let request = v.get(vr::SWITCH_REQUEST);
         if request == self.last_request {
             return false;
         }
@@ -217,9 +219,9 @@ impl Follow {
         if let Some(s) = self.switch.take() {
             self.delta = s.at(t, &c.limits).0;
         }
-        let from = Point::new(v.f64(vr::X_REF), v.f64(vr::Y_REF));
-        let to = Point::new(v.f64(vr::TARGET_X), v.f64(vr::TARGET_Y));
-        let phi = v.f64(vr::PHI_REF);
+        let from = Point::new(v.get(vr::X_REF), v.get(vr::Y_REF));
+        let to = Point::new(v.get(vr::TARGET_X), v.get(vr::TARGET_Y));
+        let phi = v.get(vr::PHI_REF);
         let target = match c.criterion {
             None => Some(0.0),
             Some(criterion) => {
@@ -262,7 +264,7 @@ impl Follow {
 }
 
 /// The outputs computed from the measured joints.
-const ACTUAL: [ValueRef; 7] = [
+const ACTUAL: [Var<f64>; 7] = [
     vr::X_ACT,
     vr::Y_ACT,
     vr::PHI_ACT,
@@ -293,9 +295,9 @@ impl Measured {
     /// and the deviation from the desired pose.
     fn complete(&mut self, v: &mut Values, c: &Config, held: Option<&Held>, log: &Logger) {
         self.pending = false;
-        let desired = Pose::new(v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI));
-        let theta = vr::THETA_MEAS.map(|r| v.f64(r));
-        let delta = v.f64(vr::DELTA_MEAS);
+        let desired = Pose::new(v.get(vr::X), v.get(vr::Y), v.get(vr::PHI));
+        let theta = vr::THETA_MEAS.map(|r| v.get(r));
+        let delta = v.get(vr::DELTA_MEAS);
         let assembly = held.map(|h| h.det_a).filter(|d| *d != 0.0).map(f64::signum);
         // The same orientation as the desired one up to whole turns, so that dev_phi is the
         // angular deviation.
@@ -345,13 +347,13 @@ impl Measured {
             actual.y - desired.y,
             actual.phi - desired.phi,
         ];
-        v.set_f64(vr::X_ACT, actual.x);
-        v.set_f64(vr::Y_ACT, actual.y);
-        v.set_f64(vr::PHI_ACT, actual.phi);
-        v.set_f64(vr::DEV_X, dev[0]);
-        v.set_f64(vr::DEV_Y, dev[1]);
-        v.set_f64(vr::DEV_PHI, dev[2]);
-        v.set_f64(vr::DEV_XY, dev[0].hypot(dev[1]));
+        v.set(vr::X_ACT, actual.x);
+        v.set(vr::Y_ACT, actual.y);
+        v.set(vr::PHI_ACT, actual.phi);
+        v.set(vr::DEV_X, dev[0]);
+        v.set(vr::DEV_Y, dev[1]);
+        v.set(vr::DEV_PHI, dev[2]);
+        v.set(vr::DEV_XY, dev[0].hypot(dev[1]));
     }
 }
 
@@ -397,11 +399,7 @@ impl Manipulator {
         VARIABLES
             .iter()
             .filter(|var| matches!(var.causality, prrr_fmi_export::Causality::Parameter))
-            .map(|var| match var.ty {
-                prrr_fmi_export::variables::VarType::Float64 => v.f64(var.vr).to_bits(),
-                prrr_fmi_export::variables::VarType::Int32 => v.i32(var.vr) as u64,
-                prrr_fmi_export::variables::VarType::Boolean => u64::from(v.bool(var.vr)),
-            })
+            .map(|var| v.bits(var))
             .collect()
     }
 
@@ -437,7 +435,7 @@ impl Manipulator {
 
     fn write_pattern(&self, v: &mut Values) {
         for k in 0..MAX_CORNERS {
-            v.set_f64(
+            v.set(
                 vr::PATTERN_DELTA[k],
                 self.pattern.get(k).copied().unwrap_or(0.0),
             );
@@ -449,8 +447,8 @@ impl Manipulator {
             }) => timeline.period(),
             _ => 0.0,
         };
-        v.set_f64(vr::CYCLE_TIME, period);
-        v.set_bool(vr::PATTERN_FEASIBLE, self.pattern_feasible);
+        v.set(vr::CYCLE_TIME, period);
+        v.set(vr::PATTERN_FEASIBLE, self.pattern_feasible);
     }
 
     /// Computes and writes every output at time `t` (nothing before the model is ready; the
@@ -478,11 +476,11 @@ impl Manipulator {
             Schedule::Follow => self.follow.command(c, v, t, log),
         };
         let (pose, delta) = (cmd.pose, cmd.delta);
-        v.set_f64(vr::X, pose.x);
-        v.set_f64(vr::Y, pose.y);
-        v.set_f64(vr::PHI, pose.phi);
-        v.set_i32(vr::SEGMENT, cmd.segment);
-        v.set_bool(vr::SWITCHING, cmd.switching);
+        v.set(vr::X, pose.x);
+        v.set(vr::Y, pose.y);
+        v.set(vr::PHI, pose.phi);
+        v.set(vr::SEGMENT, cmd.segment);
+        v.set(vr::SWITCHING, cmd.switching);
         let evaluation =
             PoseEvaluator::new(&c.geometry, &pose, c.mode).and_then(|e| e.jacobians(delta));
         match evaluation {
@@ -510,10 +508,10 @@ impl Manipulator {
                 let rates = joint_rates(&jacobian, cmd.velocity, cmd.delta_rate);
                 write_held(v, &held);
                 for (r, rate) in vr::THETA_DOT.iter().zip(rates) {
-                    v.set_f64(*r, rate);
+                    v.set(*r, rate);
                 }
-                v.set_f64(vr::DELTA_DOT, cmd.delta_rate);
-                v.set_bool(vr::REACHABLE, true);
+                v.set(vr::DELTA_DOT, cmd.delta_rate);
+                v.set(vr::REACHABLE, true);
                 self.held = Some(held);
             }
             Err(e) => {
@@ -528,10 +526,10 @@ impl Manipulator {
                 }
                 write_held(v, &self.held.unwrap_or_default());
                 for r in vr::THETA_DOT {
-                    v.set_f64(r, 0.0);
+                    v.set(r, 0.0);
                 }
-                v.set_f64(vr::DELTA_DOT, 0.0);
-                v.set_bool(vr::REACHABLE, false);
+                v.set(vr::DELTA_DOT, 0.0);
+                v.set(vr::REACHABLE, false);
             }
         }
         write_actual(&mut self.measured, v, c, pose);
@@ -555,7 +553,7 @@ impl Manipulator {
                 match trajectory {
                     Ok(t) if t.corners().len() == self.pattern.len() => {
                         self.pattern_key = Self::parameter_key(v);
-                        self.pattern_feasible = v.bool(vr::PATTERN_FEASIBLE);
+                        self.pattern_feasible = v.get(vr::PATTERN_FEASIBLE);
                         Schedule::Timeline(Timeline::new(
                             t.corners(),
                             config.trajectory_phi,
@@ -621,13 +619,13 @@ type CommandKey = [u64; 8];
 fn command_key(v: &Values, t: f64) -> CommandKey {
     [
         t.to_bits(),
-        v.f64(vr::X_REF).to_bits(),
-        v.f64(vr::Y_REF).to_bits(),
-        v.f64(vr::PHI_REF).to_bits(),
-        v.f64(vr::DELTA_CMD).to_bits(),
-        v.f64(vr::TARGET_X).to_bits(),
-        v.f64(vr::TARGET_Y).to_bits(),
-        u64::from(v.i32(vr::SWITCH_REQUEST) as u32),
+        v.get(vr::X_REF).to_bits(),
+        v.get(vr::Y_REF).to_bits(),
+        v.get(vr::PHI_REF).to_bits(),
+        v.get(vr::DELTA_CMD).to_bits(),
+        v.get(vr::TARGET_X).to_bits(),
+        v.get(vr::TARGET_Y).to_bits(),
+        u64::from(v.get(vr::SWITCH_REQUEST) as u32),
     ]
 }
 
@@ -637,11 +635,11 @@ fn write_actual(measured: &mut Measured, v: &mut Values, c: &Config, desired: Po
     if c.use_measured {
         measured.pending = true;
     } else {
-        v.set_f64(vr::X_ACT, desired.x);
-        v.set_f64(vr::Y_ACT, desired.y);
-        v.set_f64(vr::PHI_ACT, desired.phi);
+        v.set(vr::X_ACT, desired.x);
+        v.set(vr::Y_ACT, desired.y);
+        v.set(vr::PHI_ACT, desired.phi);
         for r in [vr::DEV_X, vr::DEV_Y, vr::DEV_PHI, vr::DEV_XY] {
-            v.set_f64(r, 0.0);
+            v.set(r, 0.0);
         }
     }
 }
@@ -680,23 +678,23 @@ fn unbounded_as_max(x: f64) -> f64 {
 
 fn write_held(v: &mut Values, h: &Held) {
     for k in 0..3 {
-        v.set_f64(vr::THETA[k], h.theta[k]);
-        v.set_f64(vr::PSI[k], h.psi[k]);
+        v.set(vr::THETA[k], h.theta[k]);
+        v.set(vr::PSI[k], h.psi[k]);
     }
-    v.set_f64(vr::DELTA, h.delta);
-    v.set_f64(vr::DET_A, h.det_a);
-    v.set_f64(vr::KAPPA, unbounded_as_max(h.kappa));
-    v.set_f64(vr::ETA, h.eta);
-    v.set_f64(vr::GAMMA, unbounded_as_max(h.gamma));
+    v.set(vr::DELTA, h.delta);
+    v.set(vr::DET_A, h.det_a);
+    v.set(vr::KAPPA, unbounded_as_max(h.kappa));
+    v.set(vr::ETA, h.eta);
+    v.set(vr::GAMMA, unbounded_as_max(h.gamma));
     for (r, x) in [vr::ERR_X, vr::ERR_Y, vr::ERR_PHI, vr::ERR_XY]
         .iter()
         .zip(h.err)
     {
-        v.set_f64(*r, unbounded_as_max(x));
+        v.set(*r, unbounded_as_max(x));
     }
-    v.set_f64(vr::NL_ERR_XY, unbounded_as_max(h.nonlinear[0]));
-    v.set_f64(vr::NL_ERR_PHI, unbounded_as_max(h.nonlinear[1]));
-    v.set_bool(vr::SINGULAR, h.singular);
+    v.set(vr::NL_ERR_XY, unbounded_as_max(h.nonlinear[0]));
+    v.set(vr::NL_ERR_PHI, unbounded_as_max(h.nonlinear[1]));
+    v.set(vr::SINGULAR, h.singular);
 }
 
 impl Model for Manipulator {
@@ -706,7 +704,7 @@ impl Model for Manipulator {
             (OperatingMode::Follow, DeltaSource::Hold) => config.delta_hold,
             (OperatingMode::Follow, DeltaSource::Input) => {
                 let (lo, hi) = config.geometry.delta_range();
-                v.f64(vr::DELTA_CMD).clamp(lo, hi)
+                v.get(vr::DELTA_CMD).clamp(lo, hi)
             }
             _ => 0.0,
         };
@@ -719,7 +717,7 @@ impl Model for Manipulator {
             start_time: v.time(),
             follow: Follow {
                 delta,
-                last_request: v.i32(vr::SWITCH_REQUEST),
+                last_request: v.get(vr::SWITCH_REQUEST),
                 ..Follow::default()
             },
             ..Manipulator::default()
@@ -749,7 +747,7 @@ impl Model for Manipulator {
         if follow {
             self.follow.previous_reference = Some((
                 t,
-                [v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI), v.f64(vr::DELTA)],
+                [v.get(vr::X), v.get(vr::Y), v.get(vr::PHI), v.get(vr::DELTA)],
             ));
         }
         Ok(())
@@ -765,7 +763,7 @@ impl Model for Manipulator {
         // Only the measured joints changed (a closed loop sets them after every step): the
         // commanded configuration stands, only the actual pose is redone.
         if let Some(ready) = &self.ready {
-            let desired = Pose::new(v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI));
+            let desired = Pose::new(v.get(vr::X), v.get(vr::Y), v.get(vr::PHI));
             write_actual(&mut self.measured, v, &ready.config, desired);
         }
     }
@@ -774,8 +772,8 @@ impl Model for Manipulator {
         let Some(ready) = &self.ready else {
             return;
         };
-        let wanted = |outputs: &[ValueRef]| {
-            requested.is_none_or(|vrs| vrs.iter().any(|r| outputs.contains(r)))
+        let wanted = |outputs: &[Var<f64>]| {
+            requested.is_none_or(|vrs| vrs.iter().any(|r| outputs.iter().any(|o| o == r)))
         };
         if self.measured.pending && wanted(&ACTUAL) {
             self.measured
@@ -800,7 +798,7 @@ impl Model for Manipulator {
         }
         self.update(v, t + h, Some(log));
         if follow {
-            let reference = [v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI), v.f64(vr::DELTA)];
+            let reference = [v.get(vr::X), v.get(vr::Y), v.get(vr::PHI), v.get(vr::DELTA)];
             // A step too short to change the time (t + h rounds to t) keeps the last rate.
             if let Some((t0, r0)) = self.follow.previous_reference.filter(|(t0, _)| t + h > *t0) {
                 let dt = t + h - t0;
@@ -831,165 +829,112 @@ impl Model for Manipulator {
     }
 
     fn save_state(&self, w: &mut Writer) {
-        w.u8(STATE_VERSION);
-        w.f64(self.start_time);
-        w.u32(self.pattern.len() as u32);
-        for d in &self.pattern {
-            w.f64(*d);
-        }
-        let f = &self.follow;
-        w.f64(f.delta);
-        match f.switch {
-            Some(s) => {
-                w.bool(true);
-                w.f64(s.start);
-                w.f64(s.from);
-                w.f64(s.to);
-            }
-            None => w.bool(false),
-        }
-        w.i32(f.last_request);
-        w.i32(f.switches_done);
-        match f.previous_reference {
-            Some((t, r)) => {
-                w.bool(true);
-                w.f64(t);
-                for x in r {
-                    w.f64(x);
-                }
-            }
-            None => w.bool(false),
-        }
-        for x in f.reference_rate {
-            w.f64(x);
-        }
-        match self.held {
-            Some(h) => {
-                w.bool(true);
-                for x in [h.pose.x, h.pose.y, h.pose.phi].iter().chain(&h.j) {
-                    w.f64(*x);
-                }
-                for x in h.theta.iter().chain(&h.psi) {
-                    w.f64(*x);
-                }
-                let [kappa, eta, gamma] = h.indices_now();
-                for x in [h.delta, h.det_a, kappa, eta, gamma] {
-                    w.f64(x);
-                }
-                let nonlinear = match &self.ready {
-                    Some(ready) => h.nonlinear_now(&ready.config),
-                    None => h.nonlinear,
-                };
-                for x in h.err.iter().chain(&nonlinear) {
-                    w.f64(*x);
-                }
-                w.bool(h.singular);
-            }
-            None => w.bool(false),
-        }
-        match self.measured.pose {
-            Some(p) => {
-                w.bool(true);
-                w.f64(p.x);
-                w.f64(p.y);
-                w.f64(p.phi);
-            }
-            None => w.bool(false),
-        }
-        w.bool(self.unreachable_warned);
-        w.bool(f.delta_warned);
-        w.bool(self.measured.warned);
+        state::save_versioned(STATE_VERSION, self, w);
     }
 
-    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), String> {
-        let version = r.u8()?;
-        if version != STATE_VERSION {
-            return Err(format!(
-                "manipulator state version {version}, expected {STATE_VERSION}"
-            ));
+    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), StateError> {
+        let restored: Manipulator = state::load_versioned("manipulator", STATE_VERSION, r)?;
+        if restored.pattern.len() > MAX_CORNERS {
+            return Err(StateError::Invalid(format!(
+                "manipulator state holds {} pattern values, at most {MAX_CORNERS}",
+                restored.pattern.len()
+            )));
         }
-        let start_time = r.f64()?;
-        let n = r.u32()? as usize;
-        if n > MAX_CORNERS {
-            return Err(format!(
-                "manipulator state holds {n} pattern values, at most {MAX_CORNERS}"
-            ));
-        }
-        let pattern = (0..n).map(|_| r.f64()).collect::<Result<Vec<_>, _>>()?;
-        let mut follow = Follow {
-            delta: r.f64()?,
-            ..Follow::default()
-        };
-        follow.switch = if r.bool()? {
-            Some(Switch {
-                start: r.f64()?,
-                from: r.f64()?,
-                to: r.f64()?,
-            })
-        } else {
-            None
-        };
-        follow.last_request = r.i32()?;
-        follow.switches_done = r.i32()?;
-        follow.previous_reference = if r.bool()? {
-            let t = r.f64()?;
-            Some((t, [r.f64()?, r.f64()?, r.f64()?, r.f64()?]))
-        } else {
-            None
-        };
-        follow.reference_rate = [r.f64()?, r.f64()?, r.f64()?, r.f64()?];
-        let held = if r.bool()? {
-            let mut h = Held {
-                pose: Pose::new(r.f64()?, r.f64()?, r.f64()?),
-                ..Held::default()
-            };
-            for x in h.j.iter_mut() {
-                *x = r.f64()?;
-            }
-            for x in h.theta.iter_mut().chain(h.psi.iter_mut()) {
-                *x = r.f64()?;
-            }
-            h.delta = r.f64()?;
-            h.det_a = r.f64()?;
-            h.kappa = r.f64()?;
-            h.eta = r.f64()?;
-            h.gamma = r.f64()?;
-            for x in h.err.iter_mut().chain(h.nonlinear.iter_mut()) {
-                *x = r.f64()?;
-            }
-            h.singular = r.bool()?;
-            Some(h)
-        } else {
-            None
-        };
-        let pose = if r.bool()? {
-            Some(Pose::new(r.f64()?, r.f64()?, r.f64()?))
-        } else {
-            None
-        };
-        let mut measured = Measured {
-            pending: false,
-            pose,
-            warned: false,
-        };
-        let unreachable_warned = r.bool()?;
-        follow.delta_warned = r.bool()?;
-        measured.warned = r.bool()?;
         *self = Manipulator {
-            ready: None,
             restored: true,
-            pattern,
-            pattern_key: Vec::new(),
-            pattern_feasible: false,
-            start_time,
-            follow,
-            held,
-            unreachable_warned,
-            measured,
-            commanded: None,
-            optimisations: 0,
+            ..restored
         };
         Ok(())
+    }
+}
+
+// The saved state: what a restored instance needs to continue bit-identically. Left out, and
+// rebuilt from the restored values: the configuration and schedule (`ready`), the pattern's
+// cache key and feasibility, the command key and the counters. Nothing is pending when the
+// layer saves: it completes every output first (`Model::complete_outputs` with `None`), so
+// the on-demand values are saved as computed.
+persistent!(Manipulator {
+    start_time,
+    pattern,
+    follow,
+    held,
+    measured,
+    unreachable_warned,
+    ..
+});
+persistent!(Follow {
+    delta,
+    switch,
+    last_request,
+    switches_done,
+    previous_reference,
+    reference_rate,
+    delta_warned,
+});
+persistent!(Switch { start, from, to });
+persistent!(Held {
+    pose with pose_bits,
+    j with matrix_bits,
+    theta,
+    psi,
+    delta,
+    det_a,
+    kappa,
+    eta,
+    gamma,
+    err,
+    nonlinear,
+    singular,
+    ..
+});
+persistent!(Measured {
+    pose with optional_pose_bits,
+    warned,
+    ..
+});
+
+/// A pose as (x, y, φ).
+mod pose_bits {
+    use super::{Pose, Reader, StateError, Writer};
+    use prrr_fmi_export::state::Persist;
+
+    pub fn save(p: &Pose, w: &mut Writer) {
+        [p.x, p.y, p.phi].save(w);
+    }
+
+    pub fn load(r: &mut Reader<'_>) -> Result<Pose, StateError> {
+        let [x, y, phi] = Persist::load(r)?;
+        Ok(Pose::new(x, y, phi))
+    }
+}
+
+/// An optional pose: a flag, then (x, y, φ).
+mod optional_pose_bits {
+    use super::{Pose, Reader, StateError, Writer};
+    use prrr_fmi_export::state::Persist;
+
+    pub fn save(p: &Option<Pose>, w: &mut Writer) {
+        p.map(|p| [p.x, p.y, p.phi]).save(w);
+    }
+
+    pub fn load(r: &mut Reader<'_>) -> Result<Option<Pose>, StateError> {
+        let p: Option<[f64; 3]> = Persist::load(r)?;
+        Ok(p.map(|[x, y, phi]| Pose::new(x, y, phi)))
+    }
+}
+
+/// A 3×4 matrix, column by column.
+mod matrix_bits {
+    use super::{Matrix3x4, Reader, StateError, Writer};
+    use prrr_fmi_export::state::Persist;
+
+    pub fn save(m: &Matrix3x4<f64>, w: &mut Writer) {
+        m.iter().for_each(|x| x.save(w));
+    }
+
+    pub fn load(r: &mut Reader<'_>) -> Result<Matrix3x4<f64>, StateError> {
+        let entries: [f64; 12] = Persist::load(r)?;
+        Ok(Matrix3x4::from_column_slice(&entries))
     }
 }
 
@@ -1005,7 +950,7 @@ fn partials(c: &Config, v: &Values, unknown: ValueRef, known: ValueRef) -> Optio
         .chain(std::iter::once(&vr::DELTA_MEAS))
         .position(|&r| r == known);
     let input_drives_delta =
-        follow && c.delta_source == DeltaSource::Input && v.f64(vr::DELTA_CMD) == v.f64(vr::DELTA);
+        follow && c.delta_source == DeltaSource::Input && v.get(vr::DELTA_CMD) == v.get(vr::DELTA);
     // The direction in (x, y, φ, δ) that the known input moves the commanded configuration.
     let command_direction: Option<[f64; 4]> = match (pose_input, delta_input) {
         (Some(k), _) if follow => Some(std::array::from_fn(|i| f64::from(u8::from(i == k)))),
@@ -1013,7 +958,7 @@ fn partials(c: &Config, v: &Values, unknown: ValueRef, known: ValueRef) -> Optio
         (Some(_), _) | (_, true) => Some([0.0; 4]),
         _ => None,
     };
-    let pose = Pose::new(v.f64(vr::X), v.f64(vr::Y), v.f64(vr::PHI));
+    let pose = Pose::new(v.get(vr::X), v.get(vr::Y), v.get(vr::PHI));
     if let Some(dir) = command_direction {
         // Outputs of the commanded configuration.
         if let Some(k) = [vr::X, vr::Y, vr::PHI, vr::DELTA]
@@ -1029,7 +974,7 @@ fn partials(c: &Config, v: &Values, unknown: ValueRef, known: ValueRef) -> Optio
             return Some(if c.use_measured { -dir[k] } else { 0.0 });
         }
         if unknown == vr::DEV_XY {
-            let (dx, dy) = (v.f64(vr::DEV_X), v.f64(vr::DEV_Y));
+            let (dx, dy) = (v.get(vr::DEV_X), v.get(vr::DEV_Y));
             let n = dx.hypot(dy);
             return Some(if c.use_measured && n > 0.0 {
                 -(dx * dir[0] + dy * dir[1]) / n
@@ -1037,12 +982,11 @@ fn partials(c: &Config, v: &Values, unknown: ValueRef, known: ValueRef) -> Optio
                 0.0
             });
         }
-        if [vr::X_ACT, vr::Y_ACT, vr::PHI_ACT].contains(&unknown) {
-            return Some(if c.use_measured {
-                0.0
-            } else {
-                dir[((unknown - vr::X_ACT) as usize).min(2)]
-            });
+        if let Some(k) = [vr::X_ACT, vr::Y_ACT, vr::PHI_ACT]
+            .iter()
+            .position(|&r| r == unknown)
+        {
+            return Some(if c.use_measured { 0.0 } else { dir[k] });
         }
         let theta = vr::THETA.iter().position(|&r| r == unknown);
         let psi = vr::PSI.iter().position(|&r| r == unknown);
@@ -1054,7 +998,7 @@ fn partials(c: &Config, v: &Values, unknown: ValueRef, known: ValueRef) -> Optio
         }
         let ev = PoseEvaluator::new(&c.geometry, &pose, c.mode)
             .ok()?
-            .at(v.f64(vr::DELTA), &c.errors)
+            .at(v.get(vr::DELTA), &c.errors)
             .ok()?;
         let rates = joint_rates(&ev.jacobian, [dir[0], dir[1], dir[2]], dir[3]);
         if let Some(i) = theta {
@@ -1065,13 +1009,13 @@ fn partials(c: &Config, v: &Values, unknown: ValueRef, known: ValueRef) -> Optio
     }
     let k = measured_input?;
     if !c.use_measured {
-        return ACTUAL.contains(&unknown).then_some(0.0);
+        return ACTUAL.iter().any(|&r| r == unknown).then_some(0.0);
     }
     // x_act = FK(θ_meas, δ_meas): its derivative is J at the actual configuration.
-    let actual = Pose::new(v.f64(vr::X_ACT), v.f64(vr::Y_ACT), v.f64(vr::PHI_ACT));
+    let actual = Pose::new(v.get(vr::X_ACT), v.get(vr::Y_ACT), v.get(vr::PHI_ACT));
     let (_, jac, _) = PoseEvaluator::new(&c.geometry, &actual, c.mode)
         .ok()?
-        .jacobians(v.f64(vr::DELTA_MEAS))
+        .jacobians(v.get(vr::DELTA_MEAS))
         .ok()?;
     let j: Matrix3x4<f64> = jac.j;
     if !j.iter().all(|x| x.is_finite()) {
@@ -1089,7 +1033,7 @@ fn partials(c: &Config, v: &Values, unknown: ValueRef, known: ValueRef) -> Optio
         return Some(j[(r, k)]);
     }
     if unknown == vr::DEV_XY {
-        let (dx, dy) = (v.f64(vr::DEV_X), v.f64(vr::DEV_Y));
+        let (dx, dy) = (v.get(vr::DEV_X), v.get(vr::DEV_Y));
         let n = dx.hypot(dy);
         return Some(if n > 0.0 {
             (dx * j[(0, k)] + dy * j[(1, k)]) / n
@@ -1153,12 +1097,12 @@ mod tests {
         m.initialize(&mut v, &log).unwrap();
         assert_eq!(m.optimisations(), 1);
         // One and a half cycles, through every corner switch.
-        let period = v.f64(vr::CYCLE_TIME);
+        let period = v.get(vr::CYCLE_TIME);
         assert!(period > 1.0);
         run(&mut m, &mut v, 1.5 * period, &log);
         assert_eq!(m.optimisations(), 1, "doStep never optimises");
         // A changed parameter is optimised again, at initialization.
-        v.set_i32(vr::CRITERION, 1);
+        v.set(vr::CRITERION, 1);
         m.initialize(&mut v, &log).unwrap();
         assert_eq!(m.optimisations(), 2);
     }
@@ -1170,6 +1114,8 @@ mod tests {
         let mut m = Manipulator::default();
         m.initialize(&mut v, &log).unwrap();
         run(&mut m, &mut v, 3.0, &log);
+        // As the layer saves: every output completed first.
+        m.complete_outputs(&mut v, None, &log);
         let mut w = Writer::default();
         m.save_state(&mut w);
         let mut restored = Manipulator::default();
@@ -1188,19 +1134,19 @@ mod tests {
     fn follow_mode_optimises_once_per_switch_request() {
         let log = Logger::new(Sink::None, false);
         let mut v = start_values();
-        v.set_i32(vr::OPERATING_MODE, 1);
-        v.set_i32(vr::DELTA_SOURCE, 2);
-        v.set_f64(vr::TARGET_X, 0.3);
-        v.set_f64(vr::TARGET_Y, 0.7);
+        v.set(vr::OPERATING_MODE, 1);
+        v.set(vr::DELTA_SOURCE, 2);
+        v.set(vr::TARGET_X, 0.3);
+        v.set(vr::TARGET_Y, 0.7);
         let mut m = Manipulator::default();
         m.initialize(&mut v, &log).unwrap();
         assert_eq!(m.optimisations(), 0, "follow mode has no built-in pattern");
         run(&mut m, &mut v, 0.1, &log);
         assert_eq!(m.optimisations(), 0);
-        v.set_i32(vr::SWITCH_REQUEST, 1);
+        v.set(vr::SWITCH_REQUEST, 1);
         run(&mut m, &mut v, 2.0, &log);
         assert_eq!(m.optimisations(), 1);
-        v.set_i32(vr::SWITCH_REQUEST, 2);
+        v.set(vr::SWITCH_REQUEST, 2);
         run(&mut m, &mut v, 0.1, &log);
         assert_eq!(m.optimisations(), 2);
     }

@@ -3,6 +3,7 @@
 //! test compares the FMU with the library, never with numbers written into the test.
 #![allow(dead_code)] // each test binary uses a different part
 
+use prrr::fmi::variables::refs;
 use prrr::kinematics::{
     evaluate, Branch, Evaluation, Geometry, GeometryParams, JointErrors, Point, Pose, WorkingMode,
 };
@@ -26,24 +27,24 @@ pub trait Read {
 
 /// The Float64 outputs that the library's [`Evaluation`] determines, by value reference.
 pub const KINEMATIC_OUTPUTS: [u32; 18] = [
-    vr::THETA[0],
-    vr::THETA[1],
-    vr::THETA[2],
-    vr::DELTA,
-    vr::PSI[0],
-    vr::PSI[1],
-    vr::PSI[2],
-    vr::X,
-    vr::Y,
-    vr::PHI,
-    vr::ERR_X,
-    vr::ERR_Y,
-    vr::ERR_PHI,
-    vr::ERR_XY,
-    vr::KAPPA,
-    vr::ETA,
-    vr::GAMMA,
-    vr::DET_A,
+    vr::THETA[0].vr(),
+    vr::THETA[1].vr(),
+    vr::THETA[2].vr(),
+    vr::DELTA.vr(),
+    vr::PSI[0].vr(),
+    vr::PSI[1].vr(),
+    vr::PSI[2].vr(),
+    vr::X.vr(),
+    vr::Y.vr(),
+    vr::PHI.vr(),
+    vr::ERR_X.vr(),
+    vr::ERR_Y.vr(),
+    vr::ERR_PHI.vr(),
+    vr::ERR_XY.vr(),
+    vr::KAPPA.vr(),
+    vr::ETA.vr(),
+    vr::GAMMA.vr(),
+    vr::DET_A.vr(),
 ];
 
 /// The library's values of [`KINEMATIC_OUTPUTS`] for `ev` (pose and δ are the evaluated ones).
@@ -114,56 +115,65 @@ impl Reference {
     pub fn read(r: &mut impl Read) -> Self {
         let mut point =
             |refs: &[u32], i: usize| Point::new(r.real(refs[2 * i]), r.real(refs[2 * i + 1]));
-        let base = std::array::from_fn(|i| point(&vr::BASE, i));
-        let platform = std::array::from_fn(|i| point(&vr::PLATFORM, i));
+        let base = std::array::from_fn(|i| point(&refs(vr::BASE), i));
+        let platform = std::array::from_fn(|i| point(&refs(vr::PLATFORM), i));
         let params = GeometryParams {
             base,
             platform,
-            proximal: std::array::from_fn(|i| r.real(vr::LINKS[2 * i])),
-            distal: std::array::from_fn(|i| r.real(vr::LINKS[2 * i + 1])),
-            alpha: r.real(vr::ALPHA),
-            delta_min: r.real(vr::DELTA_MIN),
-            delta_max: r.real(vr::DELTA_MAX),
+            proximal: std::array::from_fn(|i| r.real(vr::LINKS[2 * i].vr())),
+            distal: std::array::from_fn(|i| r.real(vr::LINKS[2 * i + 1].vr())),
+            alpha: r.real(vr::ALPHA.vr()),
+            delta_min: r.real(vr::DELTA_MIN.vr()),
+            delta_max: r.real(vr::DELTA_MAX.vr()),
         };
-        let criterion = match r.int(vr::CRITERION) {
+        let criterion = match r.int(vr::CRITERION.vr()) {
             0 => None,
             1 => Some(Criterion::Dexterity),
             _ => Some(Criterion::Gain),
         };
         let mode = WorkingMode(std::array::from_fn(|k| {
-            Branch::from_sign(i64::from(r.int(vr::MODE[k]))).unwrap()
+            Branch::from_sign(i64::from(r.int(vr::MODE[k].vr()))).unwrap()
         }));
         // The non-redundant robot has no prismatic actuator error (docs/conventions.md, "Joint errors").
         let prismatic = if criterion.is_some() {
-            r.real(vr::DDELTA)
+            r.real(vr::DDELTA.vr())
         } else {
             0.0
         };
         let errors = JointErrors::new([
-            r.real(vr::DTHETA[0]),
-            r.real(vr::DTHETA[1]),
-            r.real(vr::DTHETA[2]),
+            r.real(vr::DTHETA[0].vr()),
+            r.real(vr::DTHETA[1].vr()),
+            r.real(vr::DTHETA[2].vr()),
             prismatic,
         ])
         .unwrap();
-        let start = Pose::new(r.real(vr::X_REF), r.real(vr::Y_REF), r.real(vr::PHI_REF));
-        let n = r.int(vr::N_CORNERS) as usize;
+        let start = Pose::new(
+            r.real(vr::X_REF.vr()),
+            r.real(vr::Y_REF.vr()),
+            r.real(vr::PHI_REF.vr()),
+        );
+        let n = r.int(vr::N_CORNERS.vr()) as usize;
         let corners = (0..n)
-            .map(|k| Point::new(r.real(vr::CORNERS[2 * k]), r.real(vr::CORNERS[2 * k + 1])))
+            .map(|k| {
+                Point::new(
+                    r.real(vr::CORNERS[2 * k].vr()),
+                    r.real(vr::CORNERS[2 * k + 1].vr()),
+                )
+            })
             .collect();
         Reference {
             geometry: Geometry::new(params).unwrap(),
             mode,
             errors,
             criterion,
-            samples_per_side: r.int(vr::SAMPLES_PER_SIDE) as usize,
+            samples_per_side: r.int(vr::SAMPLES_PER_SIDE.vr()) as usize,
             corners,
-            trajectory_phi: r.real(vr::TRAJECTORY_PHI),
+            trajectory_phi: r.real(vr::TRAJECTORY_PHI.vr()),
             limits: MotionLimits {
-                speed: r.real(vr::SPEED),
-                acceleration: r.real(vr::ACCELERATION),
-                delta_speed: r.real(vr::DELTA_SPEED),
-                delta_acceleration: r.real(vr::DELTA_ACCELERATION),
+                speed: r.real(vr::SPEED.vr()),
+                acceleration: r.real(vr::ACCELERATION.vr()),
+                delta_speed: r.real(vr::DELTA_SPEED.vr()),
+                delta_acceleration: r.real(vr::DELTA_ACCELERATION.vr()),
             },
             start,
         }
