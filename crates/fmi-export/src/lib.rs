@@ -1,15 +1,16 @@
-//! The FMI export layer, model-agnostic: a model supplies a static variable table and implements
-//! [`Model`]; this layer turns it into FMI 2.0 and FMI 3.0 Co-Simulation FMUs.
+//! The FMI export layer, model-agnostic: a model declares its variables ([`variables!`]) and its
+//! saved state ([`persistent!`]) and implements [`Model`]; this layer turns it into FMI 2.0 and
+//! FMI 3.0 Co-Simulation FMUs.
 //!
 //! | module | job |
 //! | --- | --- |
-//! | [`variables`], [`units`] | the static variable table (single source of truth) |
+//! | [`variables`], [`units`] | each model's variables, declared once ([`variables!`]): table, value references, typed handles |
 //! | [`model`] | the [`Model`] trait, [`ModelInfo`], [`ModelEntry`] |
 //! | [`description`] | both `modelDescription.xml` and their GUID / instantiation token |
 //! | [`registry`] | the models this library carries, prepared once |
 //! | [`instance`] | one instance: modes, checks, time, derivatives, FMU-state framing |
 //! | [`access`] | per value reference, what get and set check (derived from the table) |
-//! | [`values`], [`state`] | value store; versioned byte format of FMU states |
+//! | [`values`], [`state`] | typed value store; versioned byte format of FMU states, model states from [`persistent!`] |
 //! | [`logger`], [`status`] | logging through the importer's callback; call status |
 //! | [`ffi`], [`common`], [`resources`] | panic boundary and C helpers shared by both ABIs |
 //! | [`abi`] | the C ABI as one table per FMI version, and [`export_fmu!`] |
@@ -43,9 +44,10 @@ pub use model::{
     DefaultExperiment, Model, ModelContext, ModelEntry, ModelError, ModelInfo, Resource,
 };
 pub use registry::Catalog;
+pub use state::StateError;
 pub use status::Status;
 pub use values::Values;
-pub use variables::{Causality, Initial, ValueRef, Variability, Variable};
+pub use variables::{Causality, Decl, Initial, ValueRef, Var, Variability, Variable};
 
 #[doc(hidden)]
 pub mod __private {

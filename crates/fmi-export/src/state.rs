@@ -11,7 +11,7 @@
 //! | 1 | instance mode (see `instance::Mode`) |
 //! | 8 + 1 + 8 | start time, stop-time-defined flag, stop time |
 //! | … | every variable value (`Values::write`) |
-//! | 4 + n | length-prefixed model state (`Model::save_state`, model-versioned) |
+//! | 4 + n | length-prefixed model state (`Model::save_state`: a version byte, then the fields its [`persistent!`](crate::persistent!) declaration lists, see [`Persist`]) |
 //! | 4 | CRC-32 (IEEE) of every byte before it |
 //!
 //! [`frame`] and [`unframe`] add and check the length and the checksum: a truncated, extended or
@@ -359,20 +359,19 @@ pub fn load_versioned<T: Persist>(
 #[macro_export]
 macro_rules! persistent {
     ($ty:ident { $($field:ident $(with $codec:ident)?),+ $(,)? }) => {
-        impl $crate::state::Persist for $ty {
-            fn save(&self, w: &mut $crate::state::Writer) {
-                $( $crate::__persistent_save!(self.$field, w $(, $codec)?); )+
-            }
-            fn load(
-                r: &mut $crate::state::Reader<'_>,
-            ) -> ::core::result::Result<Self, $crate::state::StateError> {
-                ::core::result::Result::Ok($ty {
-                    $( $field: $crate::__persistent_load!(r $(, $codec)?), )+
-                })
-            }
-        }
+        $crate::__persistent_impl!($ty [$($field $(with $codec)?),+] []);
     };
     ($ty:ident { $($field:ident $(with $codec:ident)?,)+ .. }) => {
+        $crate::__persistent_impl!(
+            $ty [$($field $(with $codec)?),+] [..::core::default::Default::default()]
+        );
+    };
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __persistent_impl {
+    ($ty:ident [$($field:ident $(with $codec:ident)?),+] [$($rest:tt)*]) => {
         impl $crate::state::Persist for $ty {
             fn save(&self, w: &mut $crate::state::Writer) {
                 $( $crate::__persistent_save!(self.$field, w $(, $codec)?); )+
@@ -382,7 +381,7 @@ macro_rules! persistent {
             ) -> ::core::result::Result<Self, $crate::state::StateError> {
                 ::core::result::Result::Ok($ty {
                     $( $field: $crate::__persistent_load!(r $(, $codec)?), )+
-                    ..::core::default::Default::default()
+                    $($rest)*
                 })
             }
         }

@@ -702,6 +702,71 @@ impl Model for Drive {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use prrr_fmi_export::logger::Sink;
+    use prrr_fmi_export::Catalog;
+
+    fn steps(d: &mut Drive, v: &mut Values, n: usize, log: &Logger) {
+        for _ in 0..n {
+            let t = v.time();
+            d.step(v, t, 1e-3, log).unwrap();
+            v.set_time(t + 1e-3);
+        }
+    }
+
+    #[test]
+    fn the_state_is_the_integrated_values_and_restores_bit_exactly() {
+        static CATALOG: Catalog = Catalog::new(&[crate::ENTRY]);
+        let log = Logger::new(Sink::None, false);
+        let mut v = CATALOG.models()[0].start_values.clone();
+        let mut d = Drive {
+            readme_found: true,
+            ..Drive::default()
+        };
+        d.initialize(&mut v, &log).unwrap();
+        v.set(vr::POSITION_REF, 0.3);
+        steps(&mut d, &mut v, 40, &log);
+        let mut w = Writer::default();
+        d.save_state(&mut w);
+        // Version 1 of the drive's state: the version, five f64 (motor position, velocity,
+        // joint position, integral, effort), the saturation flag, the step count (u64) and
+        // the start time.
+        assert_eq!(w.bytes.len(), 1 + 5 * 8 + 1 + 8 + 8);
+        assert_eq!(w.bytes[0], STATE_VERSION);
+        assert_eq!(w.bytes[1..9], d.motor_position.to_bits().to_le_bytes());
+        // 40 ms on the default internal grid of 0.1 ms.
+        assert_eq!(w.bytes[42..50], 400u64.to_le_bytes());
+
+        let mut restored = Drive::default();
+        restored.load_state(&mut Reader::new(&w.bytes)).unwrap();
+        assert!(
+            !restored.readme_found,
+            "the resource check is the restoring instance's"
+        );
+        let mut again = Writer::default();
+        restored.save_state(&mut again);
+        assert_eq!(again.bytes, w.bytes);
+        let mut u = v.clone();
+        steps(&mut d, &mut v, 40, &log);
+        steps(&mut restored, &mut u, 40, &log);
+        assert_eq!(u, v, "the restored drive continues identically");
+
+        let mut not_finite = w.bytes.clone();
+        not_finite[9..17].copy_from_slice(&f64::INFINITY.to_bits().to_le_bytes());
+        assert!(matches!(
+            Drive::default().load_state(&mut Reader::new(&not_finite)),
+            Err(StateError::Invalid(_))
+        ));
+        let mut other_version = w.bytes.clone();
+        other_version[0] = STATE_VERSION + 1;
+        assert_eq!(
+            Drive::default().load_state(&mut Reader::new(&other_version)),
+            Err(StateError::ModelVersion {
+                model: "drive",
+                found: STATE_VERSION + 1,
+                expected: STATE_VERSION
+            })
+        );
+    }
 
     #[test]
     fn floor_equals_libm_bit_for_bit() {

@@ -19,8 +19,8 @@ use super::motion::TrapezoidalMove;
 use super::timeline::{MotionLimits, Timeline};
 use super::variables::{vr, MAX_CORNERS, VARIABLES};
 
-/// Version of the manipulator's state bytes (4: the fields of [`persistent!`] below, in
-/// their order; 3 kept the warning flags last).
+/// Version of the manipulator's state bytes: 4 since they follow the `persistent!`
+/// declarations below (3 wrote the warning flags last).
 const STATE_VERSION: u8 = 4;
 
 /// A δ switch in progress (follow mode): a trapezoidal move from `from` to `to` starting at `start`.
