@@ -52,7 +52,9 @@ impl Values {
         self.f64s[TIME_VR as usize] = t;
     }
 
-    /// The value of `var` (typed: a `Var<f64>` reads as `f64` only).
+    /// The value of `var` (typed: a `Var<f64>` reads as `f64` only). Handles come from the
+    /// model's own declaration; one of another model's beyond this table's value references
+    /// panics (a programming error; the `extern "C"` boundary turns it into an Error).
     #[inline]
     pub fn get<T: Scalar>(&self, var: Var<T>) -> T {
         T::slots(self)[var.vr() as usize]
