@@ -501,7 +501,7 @@ fn freed_foreign_and_misused_handles_are_refused_without_being_read() {
         let mut x = 0.0;
         unsafe {
             assert_eq!(fmi2DoStep(handle, 0.0, 1e-3, 1), ERROR);
-            assert_eq!(fmi2GetReal(handle, &vr::POSITION, 1, &mut x), ERROR);
+            assert_eq!(fmi2GetReal(handle, &vr::POSITION.vr(), 1, &mut x), ERROR);
             assert_eq!(fmi2Reset(handle), ERROR);
             assert_eq!(fmi2SetDebugLogging(handle, 1, 0, std::ptr::null()), ERROR);
             fmi2FreeInstance(handle);

@@ -423,7 +423,7 @@ fn calls_from_inside_a_call_are_refused_and_a_free_inside_waits_for_the_call() {
     assert!(!inst.is_null());
     env.instance.store(inst, SeqCst);
     // A refused set logs an Error; the callback's nested get is refused.
-    assert_eq!(fmu_set(inst, vr::POSITION_REF, f64::NAN), ERROR);
+    assert_eq!(fmu_set(inst, vr::POSITION_REF.vr(), f64::NAN), ERROR);
     assert_eq!(*env.nested.lock().unwrap(), [ERROR]);
     assert!(contains(&env.messages.lock().unwrap(), "is not finite"));
     // Not busy any more: the same get from outside succeeds.
@@ -433,7 +433,7 @@ fn calls_from_inside_a_call_are_refused_and_a_free_inside_waits_for_the_call() {
     assert_eq!(t, 0.0);
     // A free from inside the callback ends the handle at once and the instance after the call.
     env.free_inside.store(true, SeqCst);
-    assert_eq!(fmu_set(inst, vr::POSITION_REF, f64::INFINITY), ERROR);
+    assert_eq!(fmu_set(inst, vr::POSITION_REF.vr(), f64::INFINITY), ERROR);
     assert_eq!(*env.nested.lock().unwrap(), [ERROR, ERROR]);
     env.instance.store(std::ptr::null_mut(), SeqCst);
     assert_eq!(unsafe { fmi3GetFloat64(inst, &0, 1, &mut t, 1) }, ERROR);

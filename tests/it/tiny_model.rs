@@ -9,36 +9,25 @@ use std::ffi::c_void;
 use std::sync::Mutex;
 
 use prrr::fmi::model::{DefaultExperiment, ModelContext, ModelEntry, ModelError, ModelInfo};
-use prrr::fmi::state::{Reader, Writer};
-use prrr::fmi::variables::{Causality, Variable};
+use prrr::fmi::state::{self, Reader, StateError, Writer};
+use prrr::fmi::variables::{Causality, Decl};
 use prrr::fmi::{units, Logger, Model, Values};
 
 use crate::common::{cstring, fmi2_callbacks, fmi2_messages, log3, Log3, ERROR, OK};
 
-/// Value references of the lag.
-mod vr {
-    pub const U: u32 = 1;
-    pub const TAU: u32 = 2;
-    pub const Y0: u32 = 3;
-    pub const Y: u32 = 4;
-    pub const STEPS: u32 = 5;
-}
-
-const VARIABLES: &[Variable] = &[
-    Variable::float64(vr::U, "u", Causality::Input, "Input").start(0.0),
-    Variable::float64(vr::TAU, "tau", Causality::Parameter, "Time constant")
+prrr::fmi::variables! {
+    /// The lag's variables (value references 1 to 5, in this order).
+    const VARIABLES;
+    mod vr;
+    U: f64 = Decl::float64("u", Causality::Input, "Input").start(0.0);
+    TAU: f64 = Decl::float64("tau", Causality::Parameter, "Time constant")
         .start(1.0)
         .range(1e-6, 1e6)
-        .unit(&units::S),
-    Variable::float64(vr::Y0, "y0", Causality::Parameter, "Output at the start").start(0.0),
-    Variable::float64(vr::Y, "y", Causality::Output, "Output, lagging u"),
-    Variable::int32(
-        vr::STEPS,
-        "steps",
-        Causality::Output,
-        "doSteps since the start",
-    ),
-];
+        .unit(&units::S);
+    Y0: f64 = Decl::float64("y0", Causality::Parameter, "Output at the start").start(0.0);
+    Y: f64 = Decl::float64("y", Causality::Output, "Output, lagging u");
+    STEPS: i32 = Decl::int32("steps", Causality::Output, "doSteps since the start");
+}
 
 /// The lag's registry entry.
 const TINY: ModelEntry = ModelEntry {
@@ -66,16 +55,18 @@ struct Lag {
     steps: i32,
 }
 
+prrr::fmi::persistent!(Lag { y, steps });
+
 impl Lag {
     fn publish(&self, values: &mut Values) {
-        values.set_f64(vr::Y, self.y);
-        values.set_i32(vr::STEPS, self.steps);
+        values.set(vr::Y, self.y);
+        values.set(vr::STEPS, self.steps);
     }
 }
 
 impl Model for Lag {
     fn initialize(&mut self, values: &mut Values, _: &Logger) -> Result<(), ModelError> {
-        self.y = values.f64(vr::Y0);
+        self.y = values.get(vr::Y0);
         self.steps = 0;
         self.publish(values);
         Ok(())
@@ -86,7 +77,7 @@ impl Model for Lag {
     }
 
     fn step(&mut self, values: &mut Values, _t: f64, h: f64, _: &Logger) -> Result<(), ModelError> {
-        let (u, tau) = (values.f64(vr::U), values.f64(vr::TAU));
+        let (u, tau) = (values.get(vr::U), values.get(vr::TAU));
         self.y = u + (self.y - u) * (-h / tau).exp();
         self.steps += 1;
         self.publish(values);
@@ -99,20 +90,12 @@ impl Model for Lag {
     }
 
     fn save_state(&self, w: &mut Writer) {
-        w.u8(1);
-        w.f64(self.y);
-        w.i32(self.steps);
+        state::save_versioned(1, self, w);
     }
 
-    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), String> {
-        match r.u8()? {
-            1 => {
-                self.y = r.f64()?;
-                self.steps = r.i32()?;
-                Ok(())
-            }
-            v => Err(format!("lag state version {v}")),
-        }
+    fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), StateError> {
+        *self = state::load_versioned("lag", 1, r)?;
+        Ok(())
     }
 }
 
@@ -189,23 +172,23 @@ fn fmi2_steps_the_lag_to_its_exact_solution() {
     let (u, tau, h) = (2.0, 0.25, 0.01);
     // SAFETY (test): a live instance and valid pointers throughout.
     unsafe {
-        assert_eq!(fmi2SetReal(c, &vr::TAU, 1, &tau), OK);
+        assert_eq!(fmi2SetReal(c, &vr::TAU.vr(), 1, &tau), OK);
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!(fmi2EnterInitializationMode(c), OK);
         assert_eq!(fmi2ExitInitializationMode(c), OK);
-        assert_eq!(fmi2SetReal(c, &vr::U, 1, &u), OK);
+        assert_eq!(fmi2SetReal(c, &vr::U.vr(), 1, &u), OK);
         for i in 0..100 {
             assert_eq!(fmi2DoStep(c, f64::from(i) * h, h, 1), OK);
         }
-        let y = real2(c, vr::Y);
+        let y = real2(c, vr::Y.vr());
         assert!((y - exact(u, tau, 1.0)).abs() < 1e-12, "y = {y}");
         let mut steps = 0;
-        assert_eq!(fmi2GetInteger(c, &vr::STEPS, 1, &mut steps), OK);
+        assert_eq!(fmi2GetInteger(c, &vr::STEPS.vr(), 1, &mut steps), OK);
         assert_eq!(steps, 100);
         // Typed access: the Float64 output is no Int32, the Int32 output no Real.
-        assert_eq!(fmi2GetInteger(c, &vr::Y, 1, &mut steps), ERROR);
+        assert_eq!(fmi2GetInteger(c, &vr::Y.vr(), 1, &mut steps), ERROR);
         let mut x = 0.0;
-        assert_eq!(fmi2GetReal(c, &vr::STEPS, 1, &mut x), ERROR);
+        assert_eq!(fmi2GetReal(c, &vr::STEPS.vr(), 1, &mut x), ERROR);
         let messages = fmi2_messages("tiny_lag_fmi2");
         assert!(
             messages
@@ -242,7 +225,10 @@ fn fmu_states_round_trip_within_and_across_instances_and_versions() {
         assert_eq!(s, OK);
         let mut y = f64::NAN;
         // SAFETY (test): as above.
-        assert_eq!(unsafe { fmi3GetFloat64(inst, &vr::Y, 1, &mut y, 1) }, OK);
+        assert_eq!(
+            unsafe { fmi3GetFloat64(inst, &vr::Y.vr(), 1, &mut y, 1) },
+            OK
+        );
         y.to_bits()
     };
     // SAFETY (test): a live instance and valid pointers throughout.
@@ -252,7 +238,7 @@ fn fmu_states_round_trip_within_and_across_instances_and_versions() {
             OK
         );
         assert_eq!(fmi3ExitInitializationMode(a), OK);
-        assert_eq!(fmi3SetFloat64(a, &vr::U, 1, &1.0, 1), OK);
+        assert_eq!(fmi3SetFloat64(a, &vr::U.vr(), 1, &1.0, 1), OK);
     }
     for i in 0..5 {
         step(a, i);
@@ -291,12 +277,12 @@ fn fmu_states_round_trip_within_and_across_instances_and_versions() {
         );
         assert_eq!(fmi2SetFMUstate(b, restored), OK);
         let mut steps = 0;
-        assert_eq!(fmi2GetInteger(b, &vr::STEPS, 1, &mut steps), OK);
+        assert_eq!(fmi2GetInteger(b, &vr::STEPS.vr(), 1, &mut steps), OK);
         assert_eq!(steps, 5, "the model's own state came along");
         let mut y = Vec::new();
         for i in 5..10 {
             assert_eq!(fmi2DoStep(b, f64::from(i) * h, h, 1), OK);
-            y.push(real2(b, vr::Y).to_bits());
+            y.push(real2(b, vr::Y.vr()).to_bits());
         }
         assert_eq!(y, first, "restored in another instance, through FMI 2");
         fmi2FreeInstance(b);
