@@ -15,24 +15,7 @@ use super::model::ModelInfo;
 use super::units::Unit;
 use super::variables::{Causality, Initial, Start, VarType, Variability, Variable};
 
-/// The FMI version a description or binary is for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum FmiVersion {
-    Fmi2,
-    Fmi3,
-}
-
-impl FmiVersion {
-    pub const BOTH: [FmiVersion; 2] = [FmiVersion::Fmi2, FmiVersion::Fmi3];
-
-    /// `fmi2` / `fmi3`, as used in file names.
-    pub fn tag(self) -> &'static str {
-        match self {
-            FmiVersion::Fmi2 => "fmi2",
-            FmiVersion::Fmi3 => "fmi3",
-        }
-    }
-}
+pub use prrr_fmi_vocabulary::FmiVersion;
 
 /// Name of the generating tool written into every description.
 pub const GENERATION_TOOL: &str = concat!("prrr ", env!("CARGO_PKG_VERSION"));
