@@ -15,8 +15,12 @@ use prrr::package::{fmu_file_name, Target};
 use crate::common::{cstring, fmi2_callbacks, fmi2_messages};
 use crate::harness_common::packaged;
 
-/// The host library of `prepared`'s FMU of `version`, unpacked into a folder of its own.
+/// The host library of `prepared`'s FMU of `version`, unpacked into a folder of its own (a new
+/// one per call: the libraries stay loaded, `-z nodelete`, and rewriting a mapped file would
+/// change code under the running process).
 fn shipped_library(prepared: &Prepared, version: FmiVersion) -> PathBuf {
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let target = Target::host().unwrap();
     let fmu = packaged().join(fmu_file_name(prepared, version));
     let mut zip = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
@@ -29,7 +33,7 @@ fn shipped_library(prepared: &Prepared, version: FmiVersion) -> PathBuf {
     std::io::Read::read_to_end(&mut zip.by_name(&entry).unwrap(), &mut bytes).unwrap();
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
         .join(format!("one-model-{}", std::process::id()))
-        .join(version.tag());
+        .join(format!("{}-{call}", version.tag()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(target.library_name(prepared.info().model_identifier));
     std::fs::write(&path, bytes).unwrap();
