@@ -55,28 +55,24 @@ unsafe extern "C" fn fmi3_log(
     FMI3_LOG.lock().unwrap().push(text);
 }
 
+/// The function `name` of `library`, typed by the header's `…TYPE` (an `Option` of the pointer).
+///
+/// # Safety
+/// `T` must be the header's type of `name`.
+unsafe fn function<T: Copy>(library: &libloading::Library, name: &str) -> T {
+    // SAFETY: the caller names the symbol's type.
+    *unsafe { library.get::<T>(name.as_bytes()) }.unwrap()
+}
+
 /// Instantiates `library`'s FMI 2 model with `token`; frees a non-NULL instance.
 fn fmi2_instantiate(library: &libloading::Library, name: &str, token: &str) -> bool {
     let callbacks = Box::new(fmi2_callbacks());
     let (n, guid) = (cstring(name), cstring(token));
-    // SAFETY (test): the symbols have the header's signatures (checked at build time of the
-    // library); the strings and callbacks outlive the calls.
+    // SAFETY (test): the header's types; the strings and callbacks outlive the calls.
     unsafe {
-        let instantiate = library
-            .get::<unsafe extern "C" fn(
-                sys2::fmi2String,
-                sys2::fmi2Type,
-                sys2::fmi2String,
-                sys2::fmi2String,
-                *const sys2::fmi2CallbackFunctions,
-                sys2::fmi2Boolean,
-                sys2::fmi2Boolean,
-            ) -> sys2::fmi2Component>(b"fmi2Instantiate")
-            .unwrap();
-        let free = library
-            .get::<unsafe extern "C" fn(sys2::fmi2Component)>(b"fmi2FreeInstance")
-            .unwrap();
-        let c = instantiate(
+        let instantiate: sys2::fmi2InstantiateTYPE = function(library, "fmi2Instantiate");
+        let free: sys2::fmi2FreeInstanceTYPE = function(library, "fmi2FreeInstance");
+        let c = instantiate.unwrap()(
             n.as_ptr(),
             sys2::fmi2Type_fmi2CoSimulation,
             guid.as_ptr(),
@@ -86,36 +82,19 @@ fn fmi2_instantiate(library: &libloading::Library, name: &str, token: &str) -> b
             0,
         );
         let made = !c.is_null();
-        free(c);
+        free.unwrap()(c);
         made
     }
 }
 
-/// Instantiates `library`'s FMI 3 model with `token`; frees a non-NULL instance.
-fn fmi3_instantiate(library: &libloading::Library, name: &str, token: &str) -> bool {
+/// A Co-Simulation instance of `library`'s FMI 3 model for `token` (NULL if refused).
+fn fmi3_new(library: &libloading::Library, name: &str, token: &str) -> sys3::fmi3Instance {
     let (n, token) = (cstring(name), cstring(token));
-    // SAFETY (test): as in `fmi2_instantiate`.
+    // SAFETY (test): the header's type; the strings outlive the call.
     unsafe {
-        let instantiate = library
-            .get::<unsafe extern "C" fn(
-                sys3::fmi3String,
-                sys3::fmi3String,
-                sys3::fmi3String,
-                sys3::fmi3Boolean,
-                sys3::fmi3Boolean,
-                sys3::fmi3Boolean,
-                sys3::fmi3Boolean,
-                *const sys3::fmi3ValueReference,
-                usize,
-                sys3::fmi3InstanceEnvironment,
-                sys3::fmi3LogMessageCallback,
-                sys3::fmi3IntermediateUpdateCallback,
-            ) -> sys3::fmi3Instance>(b"fmi3InstantiateCoSimulation")
-            .unwrap();
-        let free = library
-            .get::<unsafe extern "C" fn(sys3::fmi3Instance)>(b"fmi3FreeInstance")
-            .unwrap();
-        let c = instantiate(
+        let instantiate: sys3::fmi3InstantiateCoSimulationTYPE =
+            function(library, "fmi3InstantiateCoSimulation");
+        instantiate.unwrap()(
             n.as_ptr(),
             token.as_ptr(),
             std::ptr::null(),
@@ -128,11 +107,19 @@ fn fmi3_instantiate(library: &libloading::Library, name: &str, token: &str) -> b
             std::ptr::null_mut(),
             Some(fmi3_log),
             None,
-        );
-        let made = !c.is_null();
-        free(c);
-        made
+        )
     }
+}
+
+/// Instantiates `library`'s FMI 3 model with `token`; frees a non-NULL instance.
+fn fmi3_instantiate(library: &libloading::Library, name: &str, token: &str) -> bool {
+    let c = fmi3_new(library, name, token);
+    // SAFETY (test): the header's type; `c` is NULL or a live instance.
+    unsafe {
+        let free: sys3::fmi3FreeInstanceTYPE = function(library, "fmi3FreeInstance");
+        free.unwrap()(c);
+    }
+    !c.is_null()
 }
 
 #[test]
@@ -184,79 +171,33 @@ fn each_shipped_library_refuses_the_other_models_token() {
 fn instances_survive_the_library_being_closed_and_opened_again() {
     let drive = prrr::models::catalog().by_name("drive").unwrap();
     let path = shipped_library(drive, FmiVersion::Fmi3);
-    let token = cstring(&drive.rendered(FmiVersion::Fmi3).token);
-    type Instantiate = unsafe extern "C" fn(
-        sys3::fmi3String,
-        sys3::fmi3String,
-        sys3::fmi3String,
-        sys3::fmi3Boolean,
-        sys3::fmi3Boolean,
-        sys3::fmi3Boolean,
-        sys3::fmi3Boolean,
-        *const sys3::fmi3ValueReference,
-        usize,
-        sys3::fmi3InstanceEnvironment,
-        sys3::fmi3LogMessageCallback,
-        sys3::fmi3IntermediateUpdateCallback,
-    ) -> sys3::fmi3Instance;
-    type EnterInitialization = unsafe extern "C" fn(
-        sys3::fmi3Instance,
-        sys3::fmi3Boolean,
-        sys3::fmi3Float64,
-        sys3::fmi3Float64,
-        sys3::fmi3Boolean,
-        sys3::fmi3Float64,
-    ) -> sys3::fmi3Status;
+    let token = &drive.rendered(FmiVersion::Fmi3).token;
     let mut instances = Vec::new();
     for k in 0..3 {
-        // SAFETY (test): the header's signatures; strings outlive the calls.
-        unsafe {
-            let library = libloading::Library::new(&path).unwrap();
-            let instantiate = library
-                .get::<Instantiate>(b"fmi3InstantiateCoSimulation")
-                .unwrap();
-            let name = cstring(&format!("reopened {k}"));
-            let c = instantiate(
-                name.as_ptr(),
-                token.as_ptr(),
-                std::ptr::null(),
-                false,
-                false,
-                false,
-                false,
-                std::ptr::null(),
-                0,
-                std::ptr::null_mut(),
-                Some(fmi3_log),
-                None,
-            );
-            assert!(!c.is_null());
-            instances.push(c);
-            // `library` is closed here, as such an importer does.
-        }
+        // SAFETY (test): loading an FMU library runs no initialiser with preconditions.
+        let library = unsafe { libloading::Library::new(&path) }.unwrap();
+        let c = fmi3_new(&library, &format!("reopened {k}"), token);
+        assert!(!c.is_null());
+        instances.push(c);
+        // `library` is closed here, as such an importer does.
     }
     assert!(
         instances[0] != instances[1] && instances[1] != instances[2],
         "{instances:?}"
     );
-    // SAFETY (test): as above.
+    // SAFETY (test): the header's types; the instances are live.
     unsafe {
         let library = libloading::Library::new(&path).unwrap();
-        let enter = library
-            .get::<EnterInitialization>(b"fmi3EnterInitializationMode")
-            .unwrap();
-        let free = library
-            .get::<unsafe extern "C" fn(sys3::fmi3Instance)>(b"fmi3FreeInstance")
-            .unwrap();
+        let enter: sys3::fmi3EnterInitializationModeTYPE =
+            function(&library, "fmi3EnterInitializationMode");
+        let free: sys3::fmi3FreeInstanceTYPE = function(&library, "fmi3FreeInstance");
         for &c in &instances {
             // Each instance is in its own Instantiated mode: entering initialization works once.
-            assert_eq!(
-                enter(c, false, 0.0, 0.0, false, 0.0),
-                sys3::fmi3Status_fmi3OK
-            );
+            let status = enter.unwrap()(c, false, 0.0, 0.0, false, 0.0);
+            assert_eq!(status, sys3::fmi3Status_fmi3OK);
         }
         for &c in &instances {
-            free(c);
+            free.unwrap()(c);
         }
     }
 }
