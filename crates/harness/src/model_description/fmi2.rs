@@ -1,6 +1,6 @@
 //! FMI 2.0 specifics: one `<ScalarVariable>` with a type child, 1-based `ModelStructure` indices.
 
-use super::read::{self, invalid, required, Parsed};
+use super::read::{self, invalid, required, Parsed, VersionParts};
 use super::xml_tree::Element;
 use super::{FmiVersion, ModelDescription, TypeDefinition, ValueType};
 
@@ -74,26 +74,21 @@ pub fn parse(root: &Element, version: &str) -> Parsed<ModelDescription> {
     };
     let outputs = unknowns("Outputs")?;
     let initial_unknowns = unknowns("InitialUnknowns")?;
-    Ok(ModelDescription {
-        fmi_version: FmiVersion::Fmi2,
-        fmi_version_string: version.to_owned(),
-        model_name: required(root, "modelName")?.to_owned(),
-        instantiation_token: required(root, "guid")?.to_owned(),
-        description: read::optional_string(root, "description"),
-        generation_tool: read::optional_string(root, "generationTool"),
-        co_simulation: read::co_simulation(root, &CAPABILITIES)?,
-        default_experiment: read::default_experiment(root)?,
-        unit_definitions: read::unit_definitions(root)?,
-        type_definitions: types,
-        log_categories: read::log_categories(root)?,
+    let parts = VersionParts {
+        types,
         variables,
         outputs,
         initial_unknowns,
-    })
+    };
+    read::model_description(root, version, &SPELLING, parts)
 }
 
-const CAPABILITIES: read::CapabilityNames = read::CapabilityNames {
-    get_and_set_state: "canGetAndSetFMUstate",
-    serialize_state: "canSerializeFMUstate",
-    directional_derivatives: "providesDirectionalDerivative",
+const SPELLING: read::Spelling = read::Spelling {
+    version: FmiVersion::Fmi2,
+    token: "guid",
+    capabilities: read::CapabilityNames {
+        get_and_set_state: "canGetAndSetFMUstate",
+        serialize_state: "canSerializeFMUstate",
+        directional_derivatives: "providesDirectionalDerivative",
+    },
 };

@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use super::read::{self, invalid, Parsed};
+use super::read::{self, invalid, Parsed, VersionParts};
 use super::xml_tree::Element;
 use super::{FmiVersion, ModelDescription, Value, ValueType};
 
@@ -84,26 +84,21 @@ pub fn parse(root: &Element, version: &str) -> Parsed<ModelDescription> {
     };
     let outputs = unknowns("Output")?;
     let initial_unknowns = unknowns("InitialUnknown")?;
-    Ok(ModelDescription {
-        fmi_version: FmiVersion::Fmi3,
-        fmi_version_string: version.to_owned(),
-        model_name: read::required(root, "modelName")?.to_owned(),
-        instantiation_token: read::required(root, "instantiationToken")?.to_owned(),
-        description: read::optional_string(root, "description"),
-        generation_tool: read::optional_string(root, "generationTool"),
-        co_simulation: read::co_simulation(root, &CAPABILITIES)?,
-        default_experiment: read::default_experiment(root)?,
-        unit_definitions: read::unit_definitions(root)?,
-        type_definitions: types,
-        log_categories: read::log_categories(root)?,
+    let parts = VersionParts {
+        types,
         variables,
         outputs,
         initial_unknowns,
-    })
+    };
+    read::model_description(root, version, &SPELLING, parts)
 }
 
-const CAPABILITIES: read::CapabilityNames = read::CapabilityNames {
-    get_and_set_state: "canGetAndSetFMUState",
-    serialize_state: "canSerializeFMUState",
-    directional_derivatives: "providesDirectionalDerivatives",
+const SPELLING: read::Spelling = read::Spelling {
+    version: FmiVersion::Fmi3,
+    token: "instantiationToken",
+    capabilities: read::CapabilityNames {
+        get_and_set_state: "canGetAndSetFMUState",
+        serialize_state: "canSerializeFMUState",
+        directional_derivatives: "providesDirectionalDerivatives",
+    },
 };

@@ -3,8 +3,9 @@
 
 use super::xml_tree::Element;
 use super::{
-    BaseUnit, Causality, CoSimulation, DefaultExperiment, DisplayUnit, Initial, ParseError,
-    ScalarVariable, TypeDefinition, UnitDefinition, Value, ValueError, ValueType, Variability,
+    BaseUnit, Causality, CoSimulation, DefaultExperiment, DisplayUnit, FmiVersion, Initial,
+    ModelDescription, ParseError, ScalarVariable, TypeDefinition, UnitDefinition, Value,
+    ValueError, ValueType, Variability,
 };
 
 pub type Parsed<T> = Result<T, ParseError>;
@@ -249,6 +250,48 @@ pub fn log_categories(root: &Element) -> Parsed<Vec<String>> {
         c.children_named("Category")
             .map(|cat| required(cat, "name").map(str::to_owned))
             .collect()
+    })
+}
+
+/// How one FMI version spells what both versions have.
+pub struct Spelling {
+    pub version: FmiVersion,
+    /// `guid` (FMI 2) or `instantiationToken` (FMI 3).
+    pub token: &'static str,
+    pub capabilities: CapabilityNames,
+}
+
+/// What each version's parser reads its own way.
+pub struct VersionParts {
+    pub types: Vec<TypeDefinition>,
+    pub variables: Vec<ScalarVariable>,
+    pub outputs: Vec<usize>,
+    pub initial_unknowns: Vec<usize>,
+}
+
+/// The model description: the root's attributes and the elements both versions write alike,
+/// with `parts` read by the version's parser.
+pub fn model_description(
+    root: &Element,
+    version: &str,
+    spelling: &Spelling,
+    parts: VersionParts,
+) -> Parsed<ModelDescription> {
+    Ok(ModelDescription {
+        fmi_version: spelling.version,
+        fmi_version_string: version.to_owned(),
+        model_name: required(root, "modelName")?.to_owned(),
+        instantiation_token: required(root, spelling.token)?.to_owned(),
+        description: optional_string(root, "description"),
+        generation_tool: optional_string(root, "generationTool"),
+        co_simulation: co_simulation(root, &spelling.capabilities)?,
+        default_experiment: default_experiment(root)?,
+        unit_definitions: unit_definitions(root)?,
+        type_definitions: parts.types,
+        log_categories: log_categories(root)?,
+        variables: parts.variables,
+        outputs: parts.outputs,
+        initial_unknowns: parts.initial_unknowns,
     })
 }
 
