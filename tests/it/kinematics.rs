@@ -496,8 +496,24 @@ fn index_invariants_hold_everywhere() {
 #[test]
 fn homogenised_rows_are_point_velocities() {
     // J′ = R·J: rows 1 and 2 are B1's velocity along/across B1→B3, row 3 B3's velocity across it —
-    // checked against the finite-difference velocities of B1 and B3 themselves.
-    let g = Geometry::table_i();
+    // checked against the finite-difference velocities of B1 and B3 themselves, at Table I and
+    // with the platform frame's origin off B1 (B'1 ≠ 0, where R's third column is not zero).
+    for g in [Geometry::table_i(), platform_origin_off_b1()] {
+        homogenised_rows_are_point_velocities_for(&g);
+    }
+}
+
+/// Table I with the platform joints given in a frame whose origin is not B'1.
+fn platform_origin_off_b1() -> Geometry {
+    let mut p = GeometryParams::table_i();
+    for b in &mut p.platform {
+        *b += Point::new(0.04, -0.03);
+    }
+    Geometry::new(p).unwrap()
+}
+
+fn homogenised_rows_are_point_velocities_for(g: &Geometry) {
+    let g = *g;
     let mut rng = ChaCha8Rng::seed_from_u64(6);
     for _ in 0..500 {
         let (pose, _, _, ev) = random_regular(&mut rng, &g);
