@@ -601,3 +601,38 @@ fn bad_geometry_and_inputs_give_typed_errors() {
         Err(KinematicsError::DeltaOutOfRange { .. })
     ));
 }
+
+/// ψ_i (eq 7) is the elbow angle: the direction of the distal link M_i B_i relative to the
+/// proximal link A_i M_i, computed here from the joint positions alone.
+#[test]
+fn psi_is_the_angle_between_the_links() {
+    let g = Geometry::table_i();
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    for _ in 0..200 {
+        let (pose, delta, _, ev) = random_regular(&mut rng, &g);
+        let b = PlatformJoints::new(&g, &pose).position;
+        for (i, (theta, psi)) in ev.ik.theta().into_iter().zip(ev.ik.psi()).enumerate() {
+            let u = Point::new(theta.cos(), theta.sin());
+            let m = g.base_joint(i, delta) + u * g.proximal(i);
+            let d = b[i] - m;
+            let expected = u.perp(&d).atan2(u.dot(&d));
+            assert!(
+                (psi - expected).abs() < 1e-12,
+                "ψ{} = {psi}, from the links {expected}",
+                i + 1
+            );
+        }
+    }
+}
+
+/// The prismatic range is closed: δ_min and δ_max themselves are allowed, the next numbers out
+/// are not.
+#[test]
+fn the_delta_range_includes_its_ends() {
+    let g = Geometry::table_i();
+    let (min, max) = g.delta_range();
+    assert!(prrr::kinematics::inverse::check_delta(&g, min).is_ok());
+    assert!(prrr::kinematics::inverse::check_delta(&g, max).is_ok());
+    assert!(prrr::kinematics::inverse::check_delta(&g, min.next_down()).is_err());
+    assert!(prrr::kinematics::inverse::check_delta(&g, max.next_up()).is_err());
+}
