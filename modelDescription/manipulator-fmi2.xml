@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="prrr manipulator: redundant 3(P)RRR with switching patterns" guid="1376a3ca5f9c3e4b208abc0c56f46802" description="Kinematically redundant planar 3(P)RRR parallel manipulator: inverse and forward kinematics, Jacobians, kappa/eta/gamma, eq 14 pose-error bounds and optimised switching patterns of the prismatic actuator" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="prrr manipulator: redundant 3(P)RRR with switching patterns" guid="291476492dd46c61d6312382d5ff7ef7" description="Kinematically redundant planar 3(P)RRR parallel manipulator: inverse and forward kinematics, Jacobians, kappa/eta/gamma, eq 14 pose-error bounds and optimised switching patterns of the prismatic actuator" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="prrr_manipulator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -30,6 +30,18 @@
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
       <DisplayUnit name="mm/s2" factor="1000.0"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -383,6 +395,108 @@
     <ScalarVariable name="pattern_feasible" valueReference="209" description="Every side has a feasible delta and every corner switch is feasible" causality="calculatedParameter" variability="fixed">
       <Boolean/>
     </ScalarVariable>
+    <ScalarVariable name="theta1_true" valueReference="220" description="True (load-side) theta1 from a drive&apos;s position (use_true)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta2_true" valueReference="221" description="True theta2 (use_true)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta3_true" valueReference="222" description="True theta3 (use_true)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="delta_true" valueReference="223" description="True delta (use_true)" causality="input" variability="continuous">
+      <Real unit="m" displayUnit="mm" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="dev_phys_x" valueReference="230" description="Physical pose error in x: forward kinematics of theta*_true, delta_true minus x (use_true; else 0)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="dev_phys_y" valueReference="231" description="Physical pose error in y (use_true; else 0)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="dev_phys_phi" valueReference="232" description="Physical orientation error (use_true; else 0)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="dev_phys_xy" valueReference="233" description="sqrt(dev_phys_x^2 + dev_phys_y^2) (use_true; else 0)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau1" valueReference="234" description="Joint torque of theta1 that the commanded motion needs (rigid-body inverse dynamics, for a drive&apos;s load_torque; 0 where it has none)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau2" valueReference="235" description="Joint torque of theta2 for the commanded motion" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau3" valueReference="236" description="Joint torque of theta3 for the commanded motion" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_delta" valueReference="237" description="Force of the prismatic actuator delta for the commanded motion (the carriage carries A1)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="wait_time" valueReference="238" description="Time the built-in trajectory has waited at corners and switch ends for the joints to be in position (trajectory mode, use_measured, wait_in_position)" causality="output" variability="continuous">
+      <Real unit="s" displayUnit="ms"/>
+    </ScalarVariable>
+    <ScalarVariable name="waiting" valueReference="239" description="The built-in trajectory is held at a corner or switch end until the measured joints are in position" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="use_true" valueReference="250" description="Compute dev_phys_* from theta*_true, delta_true by forward kinematics (else they are 0)" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="wait_in_position" valueReference="251" description="Trajectory mode with use_measured: leave a corner or the end of a delta switch only once |theta*_meas - theta*| &lt;= dtheta* and |delta_meas - delta| &lt;= ddelta" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="in_position_timeout" valueReference="252" description="Longest wait for the joints to be in position at one corner or switch end; then the trajectory goes on with a warning" causality="parameter" variability="fixed">
+      <Real unit="s" displayUnit="ms" min="0.0" max="1000000.0" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_proximal1" valueReference="253" description="Mass of proximal link 1" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" max="10000.0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="i_proximal1" valueReference="254" description="Inertia of proximal link 1 about its middle (rod: m l^2 / 12)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="10000.0" start="0.036"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_proximal2" valueReference="255" description="Mass of proximal link 2" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" max="10000.0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="i_proximal2" valueReference="256" description="Inertia of proximal link 2 about its middle" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="10000.0" start="0.036"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_proximal3" valueReference="257" description="Mass of proximal link 3" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" max="10000.0" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="i_proximal3" valueReference="258" description="Inertia of proximal link 3 about its middle" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="10000.0" start="0.036"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_distal1" valueReference="259" description="Mass of distal link 1" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" max="10000.0" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="i_distal1" valueReference="260" description="Inertia of distal link 1 about its middle (rod: m l^2 / 12)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="10000.0" start="0.024"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_distal2" valueReference="261" description="Mass of distal link 2" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" max="10000.0" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="i_distal2" valueReference="262" description="Inertia of distal link 2 about its middle" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="10000.0" start="0.024"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_distal3" valueReference="263" description="Mass of distal link 3" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" max="10000.0" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="i_distal3" valueReference="264" description="Inertia of distal link 3 about its middle" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="10000.0" start="0.024"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_platform" valueReference="265" description="Platform mass" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" max="10000.0" start="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="i_platform" valueReference="266" description="Platform inertia about its centre of mass (triangle of side s: m s^2 / 12)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="10000.0" start="0.006666666666666667"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_platform_com" valueReference="267" description="Platform centre of mass in the platform frame, x (default: centroid of B&apos;1 B&apos;2 B&apos;3)" causality="parameter" variability="fixed">
+      <Real unit="m" displayUnit="mm" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_platform_com" valueReference="268" description="Platform centre of mass in the platform frame, y" causality="parameter" variability="fixed">
+      <Real unit="m" displayUnit="mm" start="-0.11547005383792515"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_carriage" valueReference="269" description="Mass moved with delta: carriage, A1 bearing, motor and gear of chain 1" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" max="10000.0" start="6.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -421,6 +535,16 @@
       <Unknown index="45" dependencies="2 3 4 9 10 11 12"/>
       <Unknown index="46" dependencies="2 3 4 5"/>
       <Unknown index="47" dependencies="2 3 4 5"/>
+      <Unknown index="119" dependencies="2 3 4 115 116 117 118"/>
+      <Unknown index="120" dependencies="2 3 4 115 116 117 118"/>
+      <Unknown index="121" dependencies="2 3 4 115 116 117 118"/>
+      <Unknown index="122" dependencies="2 3 4 115 116 117 118"/>
+      <Unknown index="123" dependencies="2 3 4 5"/>
+      <Unknown index="124" dependencies="2 3 4 5"/>
+      <Unknown index="125" dependencies="2 3 4 5"/>
+      <Unknown index="126" dependencies="2 3 4 5"/>
+      <Unknown index="127" dependencies=""/>
+      <Unknown index="128" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="13"/>
@@ -468,6 +592,16 @@
       <Unknown index="112"/>
       <Unknown index="113"/>
       <Unknown index="114"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="prrr manipulator: redundant 3(P)RRR with switching patterns" instantiationToken="addf47f6fa3f285ac35c770ba5d5df8b" description="Kinematically redundant planar 3(P)RRR parallel manipulator: inverse and forward kinematics, Jacobians, kappa/eta/gamma, eq 14 pose-error bounds and optimised switching patterns of the prismatic actuator" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="prrr manipulator: redundant 3(P)RRR with switching patterns" instantiationToken="f48de7ff12dde3fd8123912bee6d844a" description="Kinematically redundant planar 3(P)RRR parallel manipulator: inverse and forward kinematics, Jacobians, kappa/eta/gamma, eq 14 pose-error bounds and optimised switching patterns of the prismatic actuator" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="prrr_manipulator" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -31,6 +31,18 @@
       <BaseUnit m="1" s="-2"/>
       <DisplayUnit name="mm/s2" factor="1000.0"/>
     </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <Float64Type name="Time_si" quantity="Time" unit="s"/>
@@ -41,6 +53,10 @@
     <Float64Type name="Velocity" quantity="Velocity" unit="m/s" displayUnit="mm/s"/>
     <Float64Type name="Acceleration" quantity="Acceleration" unit="m/s2" displayUnit="mm/s2"/>
     <Float64Type name="Time" quantity="Time" unit="s" displayUnit="ms"/>
+    <Float64Type name="Torque" quantity="Torque" unit="N.m"/>
+    <Float64Type name="Force" quantity="Force" unit="N"/>
+    <Float64Type name="Mass" quantity="Mass" unit="kg"/>
+    <Float64Type name="MomentOfInertia" quantity="MomentOfInertia" unit="kg.m2"/>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Instance and model events (initialization, resources, tunable changes)"/>
@@ -165,6 +181,40 @@
     <Float64 name="pattern_delta7" valueReference="207" description="Optimised delta of this side of the built-in trajectory (0 beyond n_corners)" causality="calculatedParameter" variability="fixed" declaredType="Length"/>
     <Float64 name="pattern_delta8" valueReference="208" description="Optimised delta of this side of the built-in trajectory (0 beyond n_corners)" causality="calculatedParameter" variability="fixed" declaredType="Length"/>
     <Boolean name="pattern_feasible" valueReference="209" description="Every side has a feasible delta and every corner switch is feasible" causality="calculatedParameter" variability="fixed"/>
+    <Float64 name="theta1_true" valueReference="220" description="True (load-side) theta1 from a drive&apos;s position (use_true)" causality="input" variability="continuous" declaredType="Angle" start="0.0"/>
+    <Float64 name="theta2_true" valueReference="221" description="True theta2 (use_true)" causality="input" variability="continuous" declaredType="Angle" start="0.0"/>
+    <Float64 name="theta3_true" valueReference="222" description="True theta3 (use_true)" causality="input" variability="continuous" declaredType="Angle" start="0.0"/>
+    <Float64 name="delta_true" valueReference="223" description="True delta (use_true)" causality="input" variability="continuous" declaredType="Length" start="0.0"/>
+    <Float64 name="dev_phys_x" valueReference="230" description="Physical pose error in x: forward kinematics of theta*_true, delta_true minus x (use_true; else 0)" causality="output" variability="continuous" declaredType="Length"/>
+    <Float64 name="dev_phys_y" valueReference="231" description="Physical pose error in y (use_true; else 0)" causality="output" variability="continuous" declaredType="Length"/>
+    <Float64 name="dev_phys_phi" valueReference="232" description="Physical orientation error (use_true; else 0)" causality="output" variability="continuous" declaredType="Angle"/>
+    <Float64 name="dev_phys_xy" valueReference="233" description="sqrt(dev_phys_x^2 + dev_phys_y^2) (use_true; else 0)" causality="output" variability="continuous" declaredType="Length"/>
+    <Float64 name="tau1" valueReference="234" description="Joint torque of theta1 that the commanded motion needs (rigid-body inverse dynamics, for a drive&apos;s load_torque; 0 where it has none)" causality="output" variability="continuous" declaredType="Torque"/>
+    <Float64 name="tau2" valueReference="235" description="Joint torque of theta2 for the commanded motion" causality="output" variability="continuous" declaredType="Torque"/>
+    <Float64 name="tau3" valueReference="236" description="Joint torque of theta3 for the commanded motion" causality="output" variability="continuous" declaredType="Torque"/>
+    <Float64 name="f_delta" valueReference="237" description="Force of the prismatic actuator delta for the commanded motion (the carriage carries A1)" causality="output" variability="continuous" declaredType="Force"/>
+    <Float64 name="wait_time" valueReference="238" description="Time the built-in trajectory has waited at corners and switch ends for the joints to be in position (trajectory mode, use_measured, wait_in_position)" causality="output" variability="continuous" declaredType="Time"/>
+    <Boolean name="waiting" valueReference="239" description="The built-in trajectory is held at a corner or switch end until the measured joints are in position" causality="output" variability="discrete"/>
+    <Boolean name="use_true" valueReference="250" description="Compute dev_phys_* from theta*_true, delta_true by forward kinematics (else they are 0)" causality="parameter" variability="fixed" start="false"/>
+    <Boolean name="wait_in_position" valueReference="251" description="Trajectory mode with use_measured: leave a corner or the end of a delta switch only once |theta*_meas - theta*| &lt;= dtheta* and |delta_meas - delta| &lt;= ddelta" causality="parameter" variability="fixed" start="true"/>
+    <Float64 name="in_position_timeout" valueReference="252" description="Longest wait for the joints to be in position at one corner or switch end; then the trajectory goes on with a warning" causality="parameter" variability="fixed" declaredType="Time" min="0.0" max="1000000.0" start="1.0"/>
+    <Float64 name="m_proximal1" valueReference="253" description="Mass of proximal link 1" causality="parameter" variability="fixed" declaredType="Mass" min="0.0" max="10000.0" start="1.2"/>
+    <Float64 name="i_proximal1" valueReference="254" description="Inertia of proximal link 1 about its middle (rod: m l^2 / 12)" causality="parameter" variability="fixed" declaredType="MomentOfInertia" min="0.0" max="10000.0" start="0.036"/>
+    <Float64 name="m_proximal2" valueReference="255" description="Mass of proximal link 2" causality="parameter" variability="fixed" declaredType="Mass" min="0.0" max="10000.0" start="1.2"/>
+    <Float64 name="i_proximal2" valueReference="256" description="Inertia of proximal link 2 about its middle" causality="parameter" variability="fixed" declaredType="MomentOfInertia" min="0.0" max="10000.0" start="0.036"/>
+    <Float64 name="m_proximal3" valueReference="257" description="Mass of proximal link 3" causality="parameter" variability="fixed" declaredType="Mass" min="0.0" max="10000.0" start="1.2"/>
+    <Float64 name="i_proximal3" valueReference="258" description="Inertia of proximal link 3 about its middle" causality="parameter" variability="fixed" declaredType="MomentOfInertia" min="0.0" max="10000.0" start="0.036"/>
+    <Float64 name="m_distal1" valueReference="259" description="Mass of distal link 1" causality="parameter" variability="fixed" declaredType="Mass" min="0.0" max="10000.0" start="0.8"/>
+    <Float64 name="i_distal1" valueReference="260" description="Inertia of distal link 1 about its middle (rod: m l^2 / 12)" causality="parameter" variability="fixed" declaredType="MomentOfInertia" min="0.0" max="10000.0" start="0.024"/>
+    <Float64 name="m_distal2" valueReference="261" description="Mass of distal link 2" causality="parameter" variability="fixed" declaredType="Mass" min="0.0" max="10000.0" start="0.8"/>
+    <Float64 name="i_distal2" valueReference="262" description="Inertia of distal link 2 about its middle" causality="parameter" variability="fixed" declaredType="MomentOfInertia" min="0.0" max="10000.0" start="0.024"/>
+    <Float64 name="m_distal3" valueReference="263" description="Mass of distal link 3" causality="parameter" variability="fixed" declaredType="Mass" min="0.0" max="10000.0" start="0.8"/>
+    <Float64 name="i_distal3" valueReference="264" description="Inertia of distal link 3 about its middle" causality="parameter" variability="fixed" declaredType="MomentOfInertia" min="0.0" max="10000.0" start="0.024"/>
+    <Float64 name="m_platform" valueReference="265" description="Platform mass" causality="parameter" variability="fixed" declaredType="Mass" min="0.0" max="10000.0" start="2.0"/>
+    <Float64 name="i_platform" valueReference="266" description="Platform inertia about its centre of mass (triangle of side s: m s^2 / 12)" causality="parameter" variability="fixed" declaredType="MomentOfInertia" min="0.0" max="10000.0" start="0.006666666666666667"/>
+    <Float64 name="x_platform_com" valueReference="267" description="Platform centre of mass in the platform frame, x (default: centroid of B&apos;1 B&apos;2 B&apos;3)" causality="parameter" variability="fixed" declaredType="Length" start="0.0"/>
+    <Float64 name="y_platform_com" valueReference="268" description="Platform centre of mass in the platform frame, y" causality="parameter" variability="fixed" declaredType="Length" start="-0.11547005383792515"/>
+    <Float64 name="m_carriage" valueReference="269" description="Mass moved with delta: carriage, A1 bearing, motor and gear of chain 1" causality="parameter" variability="fixed" declaredType="Mass" min="0.0" max="10000.0" start="6.0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="20" dependencies="1 2 3 4"/>
@@ -202,6 +252,16 @@
     <Output valueReference="52" dependencies="1 2 3 8 9 10 11"/>
     <Output valueReference="53" dependencies="1 2 3 4"/>
     <Output valueReference="54" dependencies="1 2 3 4"/>
+    <Output valueReference="230" dependencies="1 2 3 220 221 222 223"/>
+    <Output valueReference="231" dependencies="1 2 3 220 221 222 223"/>
+    <Output valueReference="232" dependencies="1 2 3 220 221 222 223"/>
+    <Output valueReference="233" dependencies="1 2 3 220 221 222 223"/>
+    <Output valueReference="234" dependencies="1 2 3 4"/>
+    <Output valueReference="235" dependencies="1 2 3 4"/>
+    <Output valueReference="236" dependencies="1 2 3 4"/>
+    <Output valueReference="237" dependencies="1 2 3 4"/>
+    <Output valueReference="238" dependencies=""/>
+    <Output valueReference="239" dependencies=""/>
     <InitialUnknown valueReference="20"/>
     <InitialUnknown valueReference="21"/>
     <InitialUnknown valueReference="22"/>
@@ -247,5 +307,15 @@
     <InitialUnknown valueReference="207"/>
     <InitialUnknown valueReference="208"/>
     <InitialUnknown valueReference="209"/>
+    <InitialUnknown valueReference="230"/>
+    <InitialUnknown valueReference="231"/>
+    <InitialUnknown valueReference="232"/>
+    <InitialUnknown valueReference="233"/>
+    <InitialUnknown valueReference="234"/>
+    <InitialUnknown valueReference="235"/>
+    <InitialUnknown valueReference="236"/>
+    <InitialUnknown valueReference="237"/>
+    <InitialUnknown valueReference="238"/>
+    <InitialUnknown valueReference="239"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -3,6 +3,7 @@
 
 use prrr_fmi_export::variables::Var;
 use prrr_fmi_export::{ModelError, Values};
+use prrr_kinematics::dynamics::{Link, MassProperties};
 use prrr_kinematics::{Branch, Geometry, GeometryParams, JointErrors, Point, WorkingMode};
 use prrr_planning::criterion::Criterion;
 
@@ -33,7 +34,15 @@ pub struct Config {
     pub delta_source: DeltaSource,
     pub delta_hold: f64,
     pub use_measured: bool,
+    /// Forward kinematics of the true joints gives the physical pose error (`dev_phys_*`).
+    pub use_true: bool,
+    /// Trajectory mode with `use_measured`: the in-position handshake is on.
+    pub wait_in_position: bool,
+    /// Longest wait at one corner or switch end [s].
+    pub in_position_timeout: f64,
     pub compute_nonlinear: bool,
+    /// Link, platform and carriage masses for the robot loads `tau*`, `f_delta`.
+    pub mass: MassProperties,
     pub mode: WorkingMode,
     pub errors: JointErrors,
     pub geometry: Geometry,
@@ -112,12 +121,29 @@ impl Config {
         let corners = (0..n)
             .map(|k| Point::new(v.get(vr::CORNERS[2 * k]), v.get(vr::CORNERS[2 * k + 1])))
             .collect();
+        let link = |refs: &[Var<f64>; 6], i: usize| Link {
+            mass: v.get(refs[2 * i]),
+            inertia: v.get(refs[2 * i + 1]),
+            com: 0.5,
+        };
+        let mass = MassProperties {
+            proximal: std::array::from_fn(|i| link(&vr::PROXIMAL_MASS, i)),
+            distal: std::array::from_fn(|i| link(&vr::DISTAL_MASS, i)),
+            platform_mass: v.get(vr::M_PLATFORM),
+            platform_inertia: v.get(vr::I_PLATFORM),
+            platform_com: Point::new(v.get(vr::PLATFORM_COM[0]), v.get(vr::PLATFORM_COM[1])),
+            carriage_mass: v.get(vr::M_CARRIAGE),
+        };
         Ok(Config {
             operating_mode,
             criterion,
             delta_source,
             delta_hold,
             use_measured: v.get(vr::USE_MEASURED),
+            use_true: v.get(vr::USE_TRUE),
+            wait_in_position: v.get(vr::WAIT_IN_POSITION),
+            in_position_timeout: v.get(vr::IN_POSITION_TIMEOUT),
+            mass,
             compute_nonlinear: v.get(vr::COMPUTE_NONLINEAR),
             mode: WorkingMode(branches),
             errors,

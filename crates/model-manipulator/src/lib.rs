@@ -24,6 +24,7 @@
 //! have none and such a request fails with a message.
 
 pub mod config;
+pub mod handshake;
 pub mod model;
 pub mod motion;
 pub mod timeline;

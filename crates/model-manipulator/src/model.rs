@@ -6,8 +6,9 @@ use prrr_fmi_export::state::{self, Reader, StateError, Writer};
 use prrr_fmi_export::variables::Var;
 use prrr_fmi_export::{persistent, Logger, Model, ModelError, ValueRef, Values};
 use prrr_kinematics::{
-    forward_kinematics, forward_kinematics_near, linear_bound, nonlinear_worst_case, Evaluation,
-    ForwardError, ForwardSolution, Indices, InverseSolution, Jacobian, Point, Pose, PoseEvaluator,
+    forward_kinematics, forward_kinematics_near, inverse_dynamics, linear_bound,
+    nonlinear_worst_case, Evaluation, ForwardError, ForwardSolution, Indices, InverseSolution,
+    Jacobian, Motion, Point, Pose, PoseEvaluator,
 };
 use prrr_planning::optimiser::{
     optimise_pattern, optimise_segment, OptimiserSettings, PreparedSegment,
@@ -15,13 +16,15 @@ use prrr_planning::optimiser::{
 use prrr_planning::trajectory::{Sampling, Trajectory};
 
 use super::config::{Config, DeltaSource, OperatingMode};
+use super::handshake::{Handshake, Released};
 use super::motion::TrapezoidalMove;
 use super::timeline::{MotionLimits, Timeline};
 use super::variables::{vr, MAX_CORNERS, VARIABLES};
 
-/// Version of the manipulator's state bytes: 4 since they follow the `persistent!`
-/// declarations below (3 wrote the warning flags last).
-const STATE_VERSION: u8 = 4;
+/// Version of the manipulator's state bytes: 5 with the physical pose, the handshake and the
+/// follow mode's acceleration (4: the `persistent!` declarations before issue 16; 3 wrote the
+/// warning flags last).
+const STATE_VERSION: u8 = 5;
 
 /// A δ switch in progress (follow mode): a trapezoidal move from `from` to `to` starting at `start`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,18 +37,35 @@ struct Switch {
 impl Switch {
     /// δ, δ̇ and whether the switch is still running at time `t`.
     fn at(&self, t: f64, limits: &MotionLimits) -> (f64, f64, bool) {
-        let m = TrapezoidalMove::new(
-            self.to - self.from,
-            limits.delta_speed,
-            limits.delta_acceleration,
-        );
+        let m = self.profile(limits);
         let (d, rate) = m.at(t - self.start);
-        let sign = if self.to >= self.from { 1.0 } else { -1.0 };
+        let sign = self.sign();
         (
             self.from + sign * d,
             sign * rate,
             t - self.start < m.duration(),
         )
+    }
+
+    /// δ̈ at time `t`.
+    fn acceleration(&self, t: f64, limits: &MotionLimits) -> f64 {
+        self.sign() * self.profile(limits).acceleration_at(t - self.start)
+    }
+
+    fn profile(&self, limits: &MotionLimits) -> TrapezoidalMove {
+        TrapezoidalMove::new(
+            self.to - self.from,
+            limits.delta_speed,
+            limits.delta_acceleration,
+        )
+    }
+
+    fn sign(&self) -> f64 {
+        if self.to >= self.from {
+            1.0
+        } else {
+            -1.0
+        }
     }
 }
 
@@ -138,8 +158,11 @@ struct Command {
     pose: Pose,
     /// (ẋ, ẏ, φ̇) of the desired pose.
     velocity: [f64; 3],
+    /// (ẍ, ÿ, φ̈) of the desired pose.
+    acceleration: [f64; 3],
     delta: f64,
     delta_rate: f64,
+    delta_acceleration: f64,
     segment: i32,
     switching: bool,
 }
@@ -155,6 +178,9 @@ struct Follow {
     /// (time, [x, y, φ, δ]) commanded at the end of the last step, and the rate over that step.
     previous_reference: Option<(f64, [f64; 4])>,
     reference_rate: [f64; 4],
+    /// The change of `reference_rate` over the last step divided by it: the accelerations
+    /// follow mode hands to the inverse dynamics (a backward difference, one step old).
+    reference_acceleration: [f64; 4],
     delta_warned: bool,
 }
 
@@ -193,14 +219,18 @@ impl Follow {
             Some((t0, r0)) if t > t0 => std::array::from_fn(|k| (reference[k] - r0[k]) / (t - t0)),
             _ => self.reference_rate,
         };
+        let acc = self.reference_acceleration;
+        let switched = c.delta_source == DeltaSource::Switched;
         Command {
             pose,
             velocity: [rate[0], rate[1], rate[2]],
+            acceleration: [acc[0], acc[1], acc[2]],
             delta,
-            delta_rate: if c.delta_source == DeltaSource::Switched {
-                switch_rate
-            } else {
-                rate[3]
+            delta_rate: if switched { switch_rate } else { rate[3] },
+            delta_acceleration: match (switched, self.switch) {
+                (true, Some(s)) => s.acceleration(t, &c.limits),
+                (true, None) => 0.0,
+                _ => acc[3],
             },
             segment: self.switches_done,
             switching,
@@ -274,7 +304,45 @@ const ACTUAL: [Var<f64>; 7] = [
     vr::DEV_XY,
 ];
 
-/// The actual pose from the measured joints (use_measured). It costs a forward kinematics, so
+/// The physical pose error from the true joints (use_true).
+const PHYSICAL: [Var<f64>; 4] = [
+    vr::DEV_PHYS_X,
+    vr::DEV_PHYS_Y,
+    vr::DEV_PHYS_PHI,
+    vr::DEV_PHYS_XY,
+];
+
+/// The joint inputs one forward kinematics reads and the outputs it writes.
+#[derive(Debug, Clone, Copy)]
+struct Sensor {
+    theta: [Var<f64>; 3],
+    delta: Var<f64>,
+    /// x_act, y_act, phi_act (the measured joints only).
+    pose: Option<[Var<f64>; 3]>,
+    /// The deviations in x, y, φ and xy.
+    dev: [Var<f64>; 4],
+    what: &'static str,
+}
+
+/// The encoders' view: `x_act, …, dev_*` from `theta*_meas, delta_meas`.
+const ENCODERS: Sensor = Sensor {
+    theta: vr::THETA_MEAS,
+    delta: vr::DELTA_MEAS,
+    pose: Some([vr::X_ACT, vr::Y_ACT, vr::PHI_ACT]),
+    dev: [vr::DEV_X, vr::DEV_Y, vr::DEV_PHI, vr::DEV_XY],
+    what: "measured",
+};
+
+/// The physical pose error: `dev_phys_*` from `theta*_true, delta_true`.
+const TRUE_JOINTS: Sensor = Sensor {
+    theta: vr::THETA_TRUE,
+    delta: vr::DELTA_TRUE,
+    pose: None,
+    dev: PHYSICAL,
+    what: "true",
+};
+
+/// The actual pose from the measured joints (use_measured), or from the true ones (use_true). It costs a forward kinematics, so
 /// it is computed only when one of [`ACTUAL`] is read or the state is saved
 /// ([`Model::complete_outputs`]), from the inputs current then. Its Newton starts from the
 /// commanded configuration ([`forward_kinematics_near`]), never from an earlier result, so the
@@ -293,11 +361,18 @@ impl Measured {
     /// else from the desired pose, in the assembly mode of `held` (the same joints also close
     /// the loops in other assembly modes, which are not the robot's); writes the actual pose
     /// and the deviation from the desired pose.
-    fn complete(&mut self, v: &mut Values, c: &Config, held: Option<&Held>, log: &Logger) {
+    fn complete(
+        &mut self,
+        v: &mut Values,
+        c: &Config,
+        held: Option<&Held>,
+        log: &Logger,
+        sensor: &Sensor,
+    ) {
         self.pending = false;
         let desired = Pose::new(v.get(vr::X), v.get(vr::Y), v.get(vr::PHI));
-        let theta = vr::THETA_MEAS.map(|r| v.get(r));
-        let delta = v.get(vr::DELTA_MEAS);
+        let theta = sensor.theta.map(|r| v.get(r));
+        let delta = v.get(sensor.delta);
         let assembly = held.map(|h| h.det_a).filter(|d| *d != 0.0).map(f64::signum);
         // The same orientation as the desired one up to whole turns, so that dev_phi is the
         // angular deviation.
@@ -335,7 +410,8 @@ impl Measured {
             Err(e) => {
                 if !self.warned {
                     log.warning(&format!(
-                        "forward kinematics of the measured joints ({theta:?}, delta {delta}): {e}; holding the last actual pose"
+                        "forward kinematics of the {} joints ({theta:?}, delta {delta}): {e}; holding the last pose found",
+                        sensor.what
                     ));
                     self.warned = true;
                 }
@@ -347,13 +423,15 @@ impl Measured {
             actual.y - desired.y,
             actual.phi - desired.phi,
         ];
-        v.set(vr::X_ACT, actual.x);
-        v.set(vr::Y_ACT, actual.y);
-        v.set(vr::PHI_ACT, actual.phi);
-        v.set(vr::DEV_X, dev[0]);
-        v.set(vr::DEV_Y, dev[1]);
-        v.set(vr::DEV_PHI, dev[2]);
-        v.set(vr::DEV_XY, dev[0].hypot(dev[1]));
+        if let Some([x, y, phi]) = sensor.pose {
+            v.set(x, actual.x);
+            v.set(y, actual.y);
+            v.set(phi, actual.phi);
+        }
+        v.set(sensor.dev[0], dev[0]);
+        v.set(sensor.dev[1], dev[1]);
+        v.set(sensor.dev[2], dev[2]);
+        v.set(sensor.dev[3], dev[0].hypot(dev[1]));
     }
 }
 
@@ -381,6 +459,10 @@ pub struct Manipulator {
     held: Option<Held>,
     unreachable_warned: bool,
     measured: Measured,
+    /// The physical pose from the true joints (use_true), like `measured`.
+    physical: Measured,
+    /// Trajectory mode with use_measured and wait_in_position: the in-position handshake.
+    handshake: Handshake,
     /// What the outputs were last computed from (see [`command_key`]).
     commanded: Option<CommandKey>,
     /// Pattern and segment optimisations this instance ran (diagnostics; not in the state).
@@ -463,12 +545,14 @@ impl Manipulator {
         };
         let cmd = match schedule {
             Schedule::Timeline(timeline) => {
-                let sp = timeline.at(t - self.start_time);
+                let sp = timeline.at(self.handshake.clock(t - self.start_time));
                 Command {
                     pose: sp.pose,
                     velocity: sp.velocity,
+                    acceleration: sp.acceleration,
                     delta: sp.delta,
                     delta_rate: sp.delta_rate,
+                    delta_acceleration: sp.delta_acceleration,
                     segment: sp.segment as i32,
                     switching: sp.switching,
                 }
@@ -481,6 +565,13 @@ impl Manipulator {
         v.set(vr::PHI, pose.phi);
         v.set(vr::SEGMENT, cmd.segment);
         v.set(vr::SWITCHING, cmd.switching);
+        v.set(vr::WAIT_TIME, self.handshake.wait_time());
+        v.set(vr::WAITING, self.handshake.waiting());
+        let loads = robot_loads(c, &cmd);
+        for (r, x) in vr::TAU.iter().zip(loads) {
+            v.set(*r, x);
+        }
+        v.set(vr::F_DELTA, loads[3]);
         let evaluation =
             PoseEvaluator::new(&c.geometry, &pose, c.mode).and_then(|e| e.jacobians(delta));
         match evaluation {
@@ -533,6 +624,7 @@ impl Manipulator {
             }
         }
         write_actual(&mut self.measured, v, c, pose);
+        write_physical(&mut self.physical, v, c);
         self.commanded = Some(command_key(v, t));
     }
 
@@ -642,6 +734,52 @@ fn write_actual(measured: &mut Measured, v: &mut Values, c: &Config, desired: Po
             v.set(r, 0.0);
         }
     }
+}
+
+/// The physical pose error from the true joints (use_true), left pending until read, else 0:
+/// without the true joints the model cannot know it, and 0 says "not computed" (an unconnected
+/// input would hold its start value, whose forward kinematics is no pose of the robot).
+fn write_physical(physical: &mut Measured, v: &mut Values, c: &Config) {
+    if c.use_true {
+        physical.pending = true;
+    } else {
+        for r in PHYSICAL {
+            v.set(r, 0.0);
+        }
+    }
+}
+
+/// The actuator efforts of the commanded motion (rigid-body inverse dynamics,
+/// [`prrr_kinematics::dynamics`]): τ1..3 [N·m] and f_δ [N]; zero where the motion has none (a
+/// pose out of reach, a type-I or type-II singularity).
+fn robot_loads(c: &Config, cmd: &Command) -> [f64; 4] {
+    let motion = Motion {
+        pose: cmd.pose,
+        velocity: cmd.velocity,
+        acceleration: cmd.acceleration,
+        delta: cmd.delta,
+        delta_rate: cmd.delta_rate,
+        delta_acceleration: cmd.delta_acceleration,
+    };
+    match inverse_dynamics(&c.geometry, &c.mass, c.mode, &motion) {
+        Ok(d) if d.torque.iter().chain([&d.force]).all(|x| x.is_finite()) => {
+            [d.torque[0], d.torque[1], d.torque[2], d.force]
+        }
+        _ => [0.0; 4],
+    }
+}
+
+/// The measured joints are within the joint errors of their setpoints (written at the current
+/// communication point): the condition the handshake waits for. Rotary joints compare modulo a
+/// turn (the setpoints are reported in (−π, π]).
+fn in_position(c: &Config, v: &Values) -> bool {
+    let errors = c.errors.values();
+    let rotary = (0..3).all(|i| {
+        let d = v.get(vr::THETA_MEAS[i]) - v.get(vr::THETA[i]);
+        let d = d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round();
+        d.abs() <= errors[i]
+    });
+    rotary && (v.get(vr::DELTA_MEAS) - v.get(vr::DELTA)).abs() <= errors[3]
 }
 
 /// θ̇ = B_rot⁻¹ (A ẋ − b_δ δ̇): eq 9 written as A ẋ = B q̇ and solved for the rotary joints,
@@ -765,6 +903,7 @@ impl Model for Manipulator {
         if let Some(ready) = &self.ready {
             let desired = Pose::new(v.get(vr::X), v.get(vr::Y), v.get(vr::PHI));
             write_actual(&mut self.measured, v, &ready.config, desired);
+            write_physical(&mut self.physical, v, &ready.config);
         }
     }
 
@@ -777,7 +916,11 @@ impl Model for Manipulator {
         };
         if self.measured.pending && wanted(&ACTUAL) {
             self.measured
-                .complete(v, &ready.config, self.held.as_ref(), log);
+                .complete(v, &ready.config, self.held.as_ref(), log, &ENCODERS);
+        }
+        if self.physical.pending && wanted(&PHYSICAL) {
+            self.physical
+                .complete(v, &ready.config, self.held.as_ref(), log, &TRUE_JOINTS);
         }
         if let Some(held) = &mut self.held {
             held.complete(&ready.config, v, wanted);
@@ -792,6 +935,23 @@ impl Model for Manipulator {
             ));
         };
         let follow = matches!(ready.schedule, Schedule::Follow);
+        let c = &ready.config;
+        if let Schedule::Timeline(timeline) = &ready.schedule {
+            if c.use_measured && c.wait_in_position {
+                let released = self.handshake.step(
+                    timeline,
+                    t - self.start_time,
+                    h,
+                    || in_position(c, v),
+                    c.in_position_timeout,
+                );
+                if let Released::TimedOut(waited) = released {
+                    log.warning(&format!(
+                        "t = {t} s: the joints were not in position after waiting {waited} s (in_position_timeout); the trajectory goes on"
+                    ));
+                }
+            }
+        }
         if follow && ready.config.delta_source == DeltaSource::Switched {
             let optimised = self.follow.handle_switch_request(&ready.config, v, t, log);
             self.optimisations += usize::from(optimised);
@@ -803,6 +963,8 @@ impl Model for Manipulator {
             if let Some((t0, r0)) = self.follow.previous_reference.filter(|(t0, _)| t + h > *t0) {
                 let dt = t + h - t0;
                 let rate: [f64; 4] = std::array::from_fn(|k| (reference[k] - r0[k]) / dt);
+                let old = self.follow.reference_rate;
+                let acceleration: [f64; 4] = std::array::from_fn(|k| (rate[k] - old[k]) / dt);
                 if let Some(k) = rate.iter().position(|r| !r.is_finite()) {
                     let name = ["x_ref", "y_ref", "phi_ref", "delta"][k];
                     return Err(ModelError::error(format!(
@@ -812,6 +974,10 @@ impl Model for Manipulator {
                     )));
                 }
                 self.follow.reference_rate = rate;
+                // A rate that overflows only in its change (a jump of the inputs) gives no
+                // acceleration.
+                self.follow.reference_acceleration =
+                    acceleration.map(|a| if a.is_finite() { a } else { 0.0 });
             }
             self.follow.previous_reference = Some((t + h, reference));
         }
@@ -860,6 +1026,8 @@ persistent!(Manipulator {
     held,
     measured,
     unreachable_warned,
+    physical,
+    handshake,
     ..
 });
 persistent!(Follow {
@@ -870,6 +1038,7 @@ persistent!(Follow {
     previous_reference,
     reference_rate,
     delta_warned,
+    reference_acceleration,
 });
 persistent!(Switch { start, from, to });
 persistent!(Held {
@@ -1149,5 +1318,93 @@ mod tests {
         v.set(vr::SWITCH_REQUEST, 2);
         run(&mut m, &mut v, 0.1, &log);
         assert_eq!(m.optimisations(), 2);
+    }
+}
+
+#[cfg(test)]
+mod handshake_tests {
+    use super::*;
+    use prrr_fmi_export::logger::Sink;
+    use prrr_fmi_export::Catalog;
+
+    fn start_values() -> Values {
+        static CATALOG: Catalog = Catalog::new(&[crate::ENTRY]);
+        CATALOG.models()[0].start_values.clone()
+    }
+
+    /// Steps at 1 ms for `steps`, the measured joints set to the setpoints plus `offset` before
+    /// each step (an ideal drive off by `offset`).
+    fn run(m: &mut Manipulator, v: &mut Values, steps: usize, offset: [f64; 4], log: &Logger) {
+        let h = 1e-3;
+        for _ in 0..steps {
+            for k in 0..3 {
+                v.set(vr::THETA_MEAS[k], v.get(vr::THETA[k]) + offset[k]);
+            }
+            v.set(vr::DELTA_MEAS, v.get(vr::DELTA) + offset[3]);
+            m.evaluate(v);
+            let t = v.time();
+            m.step(v, t, h, log).unwrap();
+            v.set_time(t + h);
+        }
+    }
+
+    #[test]
+    fn the_trajectory_waits_at_a_switch_end_until_delta_is_in_position() {
+        let log = Logger::new(Sink::None, false);
+        let mut v = start_values();
+        v.set(vr::USE_MEASURED, true);
+        let mut m = Manipulator::default();
+        m.initialize(&mut v, &log).unwrap();
+        // In position throughout: less than one step lost per switch end.
+        let period = v.get(vr::CYCLE_TIME);
+        let mut ideal = m.clone();
+        let mut u = v.clone();
+        run(&mut ideal, &mut u, (period / 1e-3) as usize, [0.0; 4], &log);
+        let corners = 3.0;
+        assert!(
+            u.get(vr::WAIT_TIME) < corners * 1e-3,
+            "{}",
+            u.get(vr::WAIT_TIME)
+        );
+        // δ off by 2 Δδ: held at the first switch end until the timeout (default 1 s).
+        let first_end = match &m.ready.as_ref().unwrap().schedule {
+            Schedule::Timeline(t) => t.next_switch_end_after(-1.0),
+            Schedule::Follow => unreachable!(),
+        };
+        let steps = (first_end / 1e-3) as usize + 500;
+        run(&mut m, &mut v, steps, [0.0, 0.0, 0.0, 2e-5], &log);
+        assert!(v.get(vr::WAITING));
+        let waited = v.get(vr::WAIT_TIME);
+        assert!((0.49..0.51).contains(&waited), "{waited}");
+        // The pose is held at the corner, at rest: no platform load, the setpoints stand.
+        let (x, theta) = (v.get(vr::X), v.get(vr::THETA[0]));
+        // Saved mid-wait, restored, continued: identical.
+        m.complete_outputs(&mut v, None, &log);
+        let mut w = Writer::default();
+        m.save_state(&mut w);
+        let mut restored = Manipulator::default();
+        restored.load_state(&mut Reader::new(&w.bytes)).unwrap();
+        let mut r = v.clone();
+        run(&mut m, &mut v, 100, [0.0, 0.0, 0.0, 2e-5], &log);
+        run(&mut restored, &mut r, 100, [0.0, 0.0, 0.0, 2e-5], &log);
+        assert_eq!((v.get(vr::X), v.get(vr::THETA[0])), (x, theta));
+        m.complete_outputs(&mut v, None, &log);
+        restored.complete_outputs(&mut r, None, &log);
+        assert_eq!(r, v);
+        // In position now: released at once, the platform moves off.
+        run(&mut m, &mut v, 200, [0.0; 4], &log);
+        assert!(!v.get(vr::WAITING));
+        assert!(v.get(vr::X) != x);
+        assert!((v.get(vr::WAIT_TIME) - waited - 0.1).abs() < 2e-3);
+    }
+
+    #[test]
+    fn without_use_measured_nothing_waits() {
+        let log = Logger::new(Sink::None, false);
+        let mut v = start_values();
+        let mut m = Manipulator::default();
+        m.initialize(&mut v, &log).unwrap();
+        run(&mut m, &mut v, 8000, [0.0, 0.0, 0.0, 1.0], &log);
+        assert_eq!(v.get(vr::WAIT_TIME), 0.0);
     }
 }

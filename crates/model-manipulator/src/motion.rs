@@ -38,6 +38,21 @@ impl TrapezoidalMove {
         self.duration
     }
 
+    /// Acceleration at time `t` after the start: +a while speeding up, 0 cruising, −a braking,
+    /// 0 at rest (also at `t` = 0, so a move that has not started commands no acceleration).
+    pub fn acceleration_at(&self, t: f64) -> f64 {
+        if self.duration == 0.0 || t <= 0.0 || t >= self.duration {
+            return 0.0;
+        }
+        if t < self.ramp {
+            self.acceleration
+        } else if t <= self.duration - self.ramp {
+            0.0
+        } else {
+            -self.acceleration
+        }
+    }
+
     /// Distance covered and speed at time `t` after the start (clamped to [0, duration]).
     pub fn at(&self, t: f64) -> (f64, f64) {
         let a = self.acceleration;
@@ -94,5 +109,29 @@ mod tests {
         }
         let m = TrapezoidalMove::new(1.0, 0.2, 1.0);
         assert!((m.duration() - (1.0 / 0.2 + 0.2 / 1.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn acceleration_is_the_derivative_of_the_speed() {
+        for (d, v, a) in [(1.0, 0.2, 1.0), (0.01, 0.2, 1.0)] {
+            let m = TrapezoidalMove::new(d, v, a);
+            let n = 1000;
+            let dt = m.duration() / n as f64;
+            for k in 0..n {
+                let (t0, t1) = (k as f64 * dt, (k + 1) as f64 * dt);
+                let mid = 0.5 * (t0 + t1);
+                let slope = (m.at(t1).1 - m.at(t0).1) / dt;
+                // Away from the switching instants of the profile the central difference is exact.
+                let acc = m.acceleration_at(mid);
+                if (m.acceleration_at(t0 + 1e-12) - m.acceleration_at(t1 - 1e-12)).abs() == 0.0 {
+                    assert!(
+                        (slope - acc).abs() < 1e-9 * a,
+                        "t = {mid}: {slope} vs {acc}"
+                    );
+                }
+            }
+            assert_eq!(m.acceleration_at(0.0), 0.0);
+            assert_eq!(m.acceleration_at(m.duration()), 0.0);
+        }
     }
 }

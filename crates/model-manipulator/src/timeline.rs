@@ -13,8 +13,11 @@ pub struct Setpoint {
     pub pose: Pose,
     /// (ẋ, ẏ, φ̇) of the desired pose.
     pub velocity: [f64; 3],
+    /// (ẍ, ÿ, φ̈) of the desired pose.
+    pub acceleration: [f64; 3],
     pub delta: f64,
     pub delta_rate: f64,
+    pub delta_acceleration: f64,
     /// 1-based side of the trajectory being travelled, or entered after the current switch.
     pub segment: usize,
     /// δ is travelling while the pose is held.
@@ -135,6 +138,7 @@ impl Timeline {
             } => {
                 let length = (to - from).norm();
                 let (s, v) = profile.at(tau);
+                let acc = profile.acceleration_at(tau);
                 let dir = if length > 0.0 {
                     (to - from) / length
                 } else {
@@ -145,8 +149,10 @@ impl Timeline {
                 Setpoint {
                     pose: Pose::new(p.x, p.y, self.phi),
                     velocity: [dir.x * v, dir.y * v, 0.0],
+                    acceleration: [dir.x * acc, dir.y * acc, 0.0],
                     delta,
                     delta_rate: 0.0,
+                    delta_acceleration: 0.0,
                     segment,
                     switching: false,
                 }
@@ -163,13 +169,37 @@ impl Timeline {
                 Setpoint {
                     pose: Pose::new(at.x, at.y, self.phi),
                     velocity: [0.0; 3],
+                    acceleration: [0.0; 3],
                     delta: from + sign * s,
                     delta_rate: sign * v,
+                    delta_acceleration: sign * profile.acceleration_at(tau),
                     segment,
                     switching: tau < profile.duration(),
                 }
             }
         }
+    }
+
+    /// The first end of a δ switch strictly after the schedule time `s`, counted over the
+    /// repeated cycles (the instants the platform leaves a corner; a switch of zero length ends
+    /// when the move before it does). Infinite for an empty schedule.
+    pub fn next_switch_end_after(&self, s: f64) -> f64 {
+        if self.period <= 0.0 || !s.is_finite() {
+            return f64::INFINITY;
+        }
+        let cycle = (s / self.period).floor().max(0.0);
+        for k in [cycle, cycle + 1.0] {
+            let end = self
+                .phases
+                .iter()
+                .filter(|(_, p)| matches!(p, Phase::Switch { .. }))
+                .map(|(start, p)| k * self.period + start + p.duration())
+                .find(|&end| end > s);
+            if let Some(end) = end {
+                return end;
+            }
+        }
+        f64::INFINITY
     }
 
     /// δ held while travelling side `segment` (1-based).

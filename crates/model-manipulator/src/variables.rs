@@ -30,6 +30,31 @@ const POSE_AND_MEASURED: &[ValueRef] = &refs([
     vr::DELTA_MEAS,
 ]);
 
+/// The physical pose: forward kinematics of the true joints, root chosen near the desired pose.
+const POSE_AND_TRUE: &[ValueRef] = &refs([
+    vr::X_REF,
+    vr::Y_REF,
+    vr::PHI_REF,
+    vr::THETA_TRUE[0],
+    vr::THETA_TRUE[1],
+    vr::THETA_TRUE[2],
+    vr::DELTA_TRUE,
+]);
+
+const fn mass(name: &'static str, text: &'static str, start: f64) -> Decl<f64> {
+    Decl::float64(name, Parameter, text)
+        .start(start)
+        .range(0.0, 1e4)
+        .unit(&units::KG)
+}
+
+const fn inertia(name: &'static str, text: &'static str, start: f64) -> Decl<f64> {
+    Decl::float64(name, Parameter, text)
+        .start(start)
+        .range(0.0, 1e4)
+        .unit(&units::KG_M2)
+}
+
 /// An angle output of the commanded configuration (depends on the pose and δ unless narrowed).
 const fn angle_out(name: &'static str, text: &'static str) -> Decl<f64> {
     Decl::float64(name, Output, text)
@@ -474,5 +499,147 @@ prrr_fmi_export::variables! {
         "pattern_feasible",
         Calc,
         "Every side has a feasible delta and every corner switch is feasible",
+    );
+    // ---- Inputs: the true joint positions (issue 16), for the physical pose error.
+    @ 220
+    THETA_TRUE: [f64; 3] = [
+        Decl::float64(
+            "theta1_true",
+            Input,
+            "True (load-side) theta1 from a drive's position (use_true)",
+        )
+        .start(0.0)
+        .unit(&units::RAD),
+        Decl::float64("theta2_true", Input, "True theta2 (use_true)")
+            .start(0.0)
+            .unit(&units::RAD),
+        Decl::float64("theta3_true", Input, "True theta3 (use_true)")
+            .start(0.0)
+            .unit(&units::RAD),
+    ];
+    DELTA_TRUE: f64 = Decl::float64("delta_true", Input, "True delta (use_true)")
+        .start(0.0)
+        .unit(&units::M);
+    // ---- Outputs: physical pose error, robot loads, in-position handshake.
+    @ 230
+    DEV_PHYS_X: f64 = Decl::float64(
+        "dev_phys_x",
+        Output,
+        "Physical pose error in x: forward kinematics of theta*_true, delta_true minus x (use_true; else 0)",
+    )
+    .unit(&units::M)
+    .depends_on(POSE_AND_TRUE);
+    DEV_PHYS_Y: f64 = Decl::float64("dev_phys_y", Output, "Physical pose error in y (use_true; else 0)")
+        .unit(&units::M)
+        .depends_on(POSE_AND_TRUE);
+    DEV_PHYS_PHI: f64 = Decl::float64(
+        "dev_phys_phi",
+        Output,
+        "Physical orientation error (use_true; else 0)",
+    )
+    .unit(&units::RAD)
+    .depends_on(POSE_AND_TRUE);
+    DEV_PHYS_XY: f64 = Decl::float64(
+        "dev_phys_xy",
+        Output,
+        "sqrt(dev_phys_x^2 + dev_phys_y^2) (use_true; else 0)",
+    )
+    .unit(&units::M)
+    .depends_on(POSE_AND_TRUE);
+    TAU: [f64; 3] = [
+        Decl::float64(
+            "tau1",
+            Output,
+            "Joint torque of theta1 that the commanded motion needs (rigid-body inverse dynamics, for a drive's load_torque; 0 where it has none)",
+        )
+        .unit(&units::N_M)
+        .depends_on(FOLLOW_INPUTS),
+        Decl::float64("tau2", Output, "Joint torque of theta2 for the commanded motion")
+            .unit(&units::N_M)
+            .depends_on(FOLLOW_INPUTS),
+        Decl::float64("tau3", Output, "Joint torque of theta3 for the commanded motion")
+            .unit(&units::N_M)
+            .depends_on(FOLLOW_INPUTS),
+    ];
+    F_DELTA: f64 = Decl::float64(
+        "f_delta",
+        Output,
+        "Force of the prismatic actuator delta for the commanded motion (the carriage carries A1)",
+    )
+    .unit(&units::N)
+    .depends_on(FOLLOW_INPUTS);
+    WAIT_TIME: f64 = Decl::float64(
+        "wait_time",
+        Output,
+        "Time the built-in trajectory has waited at corners and switch ends for the joints to be in position (trajectory mode, use_measured, wait_in_position)",
+    )
+    .unit(&units::S);
+    WAITING: bool = Decl::boolean(
+        "waiting",
+        Output,
+        "The built-in trajectory is held at a corner or switch end until the measured joints are in position",
+    );
+    // ---- Parameters: true joints, handshake, mass properties.
+    @ 250
+    USE_TRUE: bool = Decl::boolean(
+        "use_true",
+        Parameter,
+        "Compute dev_phys_* from theta*_true, delta_true by forward kinematics (else they are 0)",
+    )
+    .start(false);
+    WAIT_IN_POSITION: bool = Decl::boolean(
+        "wait_in_position",
+        Parameter,
+        "Trajectory mode with use_measured: leave a corner or the end of a delta switch only once |theta*_meas - theta*| <= dtheta* and |delta_meas - delta| <= ddelta",
+    )
+    .start(true);
+    IN_POSITION_TIMEOUT: f64 = Decl::float64(
+        "in_position_timeout",
+        Parameter,
+        "Longest wait for the joints to be in position at one corner or switch end; then the trajectory goes on with a warning",
+    )
+    .start(1.0)
+    .range(0.0, 1e6)
+    .unit(&units::S);
+    /// Mass and inertia (about the centre of mass, mid-length) of the proximal links 1..3.
+    PROXIMAL_MASS: [f64; 6] = [
+        mass("m_proximal1", "Mass of proximal link 1", 1.2),
+        inertia("i_proximal1", "Inertia of proximal link 1 about its middle (rod: m l^2 / 12)", 0.036),
+        mass("m_proximal2", "Mass of proximal link 2", 1.2),
+        inertia("i_proximal2", "Inertia of proximal link 2 about its middle", 0.036),
+        mass("m_proximal3", "Mass of proximal link 3", 1.2),
+        inertia("i_proximal3", "Inertia of proximal link 3 about its middle", 0.036),
+    ];
+    /// Mass and inertia of the distal links 1..3.
+    DISTAL_MASS: [f64; 6] = [
+        mass("m_distal1", "Mass of distal link 1", 0.8),
+        inertia("i_distal1", "Inertia of distal link 1 about its middle (rod: m l^2 / 12)", 0.024),
+        mass("m_distal2", "Mass of distal link 2", 0.8),
+        inertia("i_distal2", "Inertia of distal link 2 about its middle", 0.024),
+        mass("m_distal3", "Mass of distal link 3", 0.8),
+        inertia("i_distal3", "Inertia of distal link 3 about its middle", 0.024),
+    ];
+    M_PLATFORM: f64 = mass("m_platform", "Platform mass", 2.0);
+    I_PLATFORM: f64 = inertia(
+        "i_platform",
+        "Platform inertia about its centre of mass (triangle of side s: m s^2 / 12)",
+        0.006_666_666_666_666_667,
+    );
+    PLATFORM_COM: [f64; 2] = [
+        length_param(
+            "x_platform_com",
+            "Platform centre of mass in the platform frame, x (default: centroid of B'1 B'2 B'3)",
+            0.0,
+        ),
+        length_param(
+            "y_platform_com",
+            "Platform centre of mass in the platform frame, y",
+            -0.115_470_053_837_925_15,
+        ),
+    ];
+    M_CARRIAGE: f64 = mass(
+        "m_carriage",
+        "Mass moved with delta: carriage, A1 bearing, motor and gear of chain 1",
+        6.0,
     );
 }
