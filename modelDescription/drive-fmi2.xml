@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="prrr drive: position-controlled servo axis" guid="d6bc47bd44e54f6d702416a4c5e6f9e7" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: inertia with viscous and Coulomb friction, optional backlash, cascaded P/PI controller with saturation, quantising incremental encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="prrr drive: position-controlled servo axis" guid="76365e12a234c4ac68826c16a3c48f55" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: inertia with viscous and Coulomb friction, optional backlash, cascaded P/PI controller with saturation, quantising incremental encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="prrr_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -100,6 +100,21 @@
     <ScalarVariable name="encoder_quantum" valueReference="40" description="Position quantum of the encoder, 2*pi/counts_per_rev or 1/counts_per_metre [rad | m]" causality="calculatedParameter" variability="fixed">
       <Real/>
     </ScalarVariable>
+    <ScalarVariable name="load_torque" valueReference="50" description="Effort the mechanism demands at the joint (inverse-dynamics torque or force); it opposes the actuator: J a = torque - load_torque - friction [N.m | N]" causality="input" variability="continuous">
+      <Real min="-10000000000.0" max="10000000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="torque_ff" valueReference="51" description="Effort feed-forward added to the controller output before the limit [N.m | N]" causality="input" variability="continuous">
+      <Real min="-10000000000.0" max="10000000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="in_position" valueReference="60" description="|position_ref - position_meas| &lt;= in_position_window and |velocity| &lt;= position_gain * in_position_window" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="in_position_window" valueReference="70" description="Window of in_position; 0 = one joint error quantum of the paper: 0.1 deg (rotary) or 10 um (linear) [rad | m]" causality="parameter" variability="fixed">
+      <Real min="0.0" max="10000000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="joint_quantum" valueReference="90" description="Position quantum of the encoder seen at the joint [rad | m]" causality="calculatedParameter" variability="fixed">
+      <Real/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -111,6 +126,7 @@
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
+      <Unknown index="30" dependencies="2"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="4"/>
@@ -122,6 +138,8 @@
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="27"/>
+      <Unknown index="30"/>
+      <Unknown index="32"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="prrr drive: position-controlled servo axis" instantiationToken="e4228a8fe80ff9dbcbee3e43eae992e9" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: inertia with viscous and Coulomb friction, optional backlash, cascaded P/PI controller with saturation, quantising incremental encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="prrr drive: position-controlled servo axis" instantiationToken="e05655a7f0555aef16518e8723e8ef36" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: inertia with viscous and Coulomb friction, optional backlash, cascaded P/PI controller with saturation, quantising incremental encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="prrr_drive" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -51,6 +51,11 @@
     <Float64 name="initial_position" valueReference="33" description="Motor and joint position at the start time [rad | m]; it must lie within the encoder&apos;s Int32 count range" causality="parameter" variability="fixed" min="-10000000000.0" max="10000000000.0" start="0.0"/>
     <Float64 name="position_modulo" valueReference="34" description="Modulo axis: the position error is taken in (-m/2, m/2] of this span, so a reference given as an angle in one turn (2*pi) is reached the short way across the wrap; 0 = off, else at least encoder_quantum [rad | m]" causality="parameter" variability="fixed" min="0.0" max="10000000000.0" start="0.0"/>
     <Float64 name="encoder_quantum" valueReference="40" description="Position quantum of the encoder, 2*pi/counts_per_rev or 1/counts_per_metre [rad | m]" causality="calculatedParameter" variability="fixed"/>
+    <Float64 name="load_torque" valueReference="50" description="Effort the mechanism demands at the joint (inverse-dynamics torque or force); it opposes the actuator: J a = torque - load_torque - friction [N.m | N]" causality="input" variability="continuous" min="-10000000000.0" max="10000000000.0" start="0.0"/>
+    <Float64 name="torque_ff" valueReference="51" description="Effort feed-forward added to the controller output before the limit [N.m | N]" causality="input" variability="continuous" min="-10000000000.0" max="10000000000.0" start="0.0"/>
+    <Boolean name="in_position" valueReference="60" description="|position_ref - position_meas| &lt;= in_position_window and |velocity| &lt;= position_gain * in_position_window" causality="output" variability="discrete"/>
+    <Float64 name="in_position_window" valueReference="70" description="Window of in_position; 0 = one joint error quantum of the paper: 0.1 deg (rotary) or 10 um (linear) [rad | m]" causality="parameter" variability="fixed" min="0.0" max="10000000000.0" start="0.0"/>
+    <Float64 name="joint_quantum" valueReference="90" description="Position quantum of the encoder seen at the joint [rad | m]" causality="calculatedParameter" variability="fixed"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies=""/>
@@ -61,6 +66,7 @@
     <Output valueReference="15" dependencies=""/>
     <Output valueReference="16" dependencies=""/>
     <Output valueReference="17" dependencies=""/>
+    <Output valueReference="60" dependencies="1"/>
     <InitialUnknown valueReference="10"/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>
@@ -70,5 +76,7 @@
     <InitialUnknown valueReference="16"/>
     <InitialUnknown valueReference="17"/>
     <InitialUnknown valueReference="40"/>
+    <InitialUnknown valueReference="60"/>
+    <InitialUnknown valueReference="90"/>
   </ModelStructure>
 </fmiModelDescription>

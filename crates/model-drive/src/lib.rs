@@ -216,6 +216,42 @@ prrr_fmi_export::variables! {
         Calc,
         "Position quantum of the encoder, 2*pi/counts_per_rev or 1/counts_per_metre [rad | m]",
     );
+    @ 50
+    LOAD_TORQUE: f64 = Decl::float64(
+        "load_torque",
+        Input,
+        "Effort the mechanism demands at the joint (inverse-dynamics torque or force); it opposes the actuator: J a = torque - load_torque - friction [N.m | N]",
+    )
+    .start(0.0)
+    .range(-AXIS_RANGE, AXIS_RANGE);
+    TORQUE_FF: f64 = Decl::float64(
+        "torque_ff",
+        Input,
+        "Effort feed-forward added to the controller output before the limit [N.m | N]",
+    )
+    .start(0.0)
+    .range(-AXIS_RANGE, AXIS_RANGE);
+    @ 60
+    IN_POSITION: bool = Decl::boolean(
+        "in_position",
+        Output,
+        "|position_ref - position_meas| <= in_position_window and |velocity| <= position_gain * in_position_window",
+    )
+    .depends_on(&[vr::POSITION_REF.vr()]);
+    @ 70
+    IN_POSITION_WINDOW: f64 = Decl::float64(
+        "in_position_window",
+        Parameter,
+        "Window of in_position; 0 = one joint error quantum of the paper: 0.1 deg (rotary) or 10 um (linear) [rad | m]",
+    )
+    .start(0.0)
+    .range(0.0, AXIS_RANGE);
+    @ 90
+    JOINT_QUANTUM: f64 = Decl::float64(
+        "joint_quantum",
+        Calc,
+        "Position quantum of the encoder seen at the joint [rad | m]",
+    );
 }
 
 const README: &str = "prrr drive FMU\n\
@@ -435,6 +471,24 @@ fn quantum(v: &Values) -> f64 {
     }
 }
 
+/// The inputs over one communication step.
+#[derive(Clone, Copy, Debug)]
+struct Inputs {
+    r: f64,
+    vff: f64,
+    load: f64,
+    tff: f64,
+}
+
+/// `in_position_window`, or one joint error quantum of the paper (0.1°, 10 µm) when it is 0.
+fn in_position_window(v: &Values) -> f64 {
+    match v.get(vr::IN_POSITION_WINDOW) {
+        w if w > 0.0 => w,
+        _ if v.get(vr::AXIS_KIND) == 0 => PI / 1800.0,
+        _ => 1e-5,
+    }
+}
+
 /// The drive's internal state (everything not in the value store).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Drive {
@@ -511,11 +565,12 @@ impl Drive {
 
     /// One internal step with inputs `r` (position) and `vff` (velocity feed-forward).
     #[inline]
-    fn internal_step(&mut self, p: &Params, r: f64, vff: f64) {
+    fn internal_step(&mut self, p: &Params, u: &Inputs) {
+        let Inputs { r, vff, load, tff } = *u;
         let measured = self.count * p.quantum;
         let velocity_cmd = p.kp * position_error(r - measured, p.modulo) + vff;
         let velocity_error = velocity_cmd - self.velocity;
-        let demand = p.kv * (velocity_error + self.integral * p.inv_ti);
+        let demand = p.kv * (velocity_error + self.integral * p.inv_ti) + tff;
         self.saturated = demand.abs() > p.limit;
         self.effort = demand.clamp(-p.limit, p.limit);
         // Conditional integration: hold the integrator while saturated and pushing further.
@@ -525,7 +580,7 @@ impl Drive {
         let friction =
             p.viscous * self.velocity + p.coulomb * tanh(self.velocity * p.inv_coulomb_velocity);
         // Semi-implicit (symplectic) Euler: velocity first, then position with the new velocity.
-        self.velocity += p.dt * (self.effort - friction) * p.inv_inertia;
+        self.velocity += p.dt * (self.effort - load - friction) * p.inv_inertia;
         self.motor_position += p.dt * self.velocity;
         self.count = recount(self.count, self.motor_position, p.quantum, p.inv_quantum);
         let half_gap = 0.5 * p.backlash;
@@ -563,6 +618,16 @@ impl Drive {
         };
         let measured = count * q;
         v.set(vr::ENCODER_QUANTUM, q);
+        v.set(vr::JOINT_QUANTUM, q);
+        let error = position_error(
+            v.get(vr::POSITION_REF) - measured,
+            v.get(vr::POSITION_MODULO),
+        );
+        let window = in_position_window(v);
+        v.set(
+            vr::IN_POSITION,
+            error.abs() <= window && self.velocity.abs() <= v.get(vr::POSITION_GAIN) * window,
+        );
         v.set(vr::POSITION_MEAS, measured);
         v.set(vr::POSITION, self.joint_position);
         v.set(vr::MOTOR_POSITION, self.motor_position);
@@ -620,7 +685,12 @@ impl Model for Drive {
 
     fn step(&mut self, v: &mut Values, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
         let p = self.params(v)?;
-        let (r, vff) = (v.get(vr::POSITION_REF), v.get(vr::VELOCITY_FF));
+        let u = Inputs {
+            r: v.get(vr::POSITION_REF),
+            vff: v.get(vr::VELOCITY_FF),
+            load: v.get(vr::LOAD_TORQUE),
+            tff: v.get(vr::TORQUE_FF),
+        };
         let target = floor((t + h - self.start_time) * p.inv_dt + 1e-6);
         // Saturating: a target beyond u64 (h of 1e300 s) is u64::MAX.
         let target = if target > 0.0 { target as u64 } else { 0 };
@@ -635,7 +705,7 @@ impl Model for Drive {
             )));
         }
         while self.steps < target {
-            self.internal_step(&p, r, vff);
+            self.internal_step(&p, &u);
             self.steps += 1;
         }
         self.check_state()?;
@@ -644,9 +714,14 @@ impl Model for Drive {
     }
 
     fn partial_derivative(&self, _v: &Values, unknown: ValueRef, known: ValueRef) -> Option<f64> {
-        let is_input = [vr::POSITION_REF, vr::VELOCITY_FF]
-            .iter()
-            .any(|i| *i == known);
+        let is_input = [
+            vr::POSITION_REF,
+            vr::VELOCITY_FF,
+            vr::LOAD_TORQUE,
+            vr::TORQUE_FF,
+        ]
+        .iter()
+        .any(|i| *i == known);
         let continuous_output = [
             vr::POSITION_MEAS,
             vr::POSITION,
