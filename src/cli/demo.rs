@@ -17,7 +17,7 @@ use crate::planning::method::Method;
 use crate::system::fmus::ensure_fmus;
 use crate::system::plot::{render, SystemErrorFigure};
 use crate::system::report::{label, table};
-use crate::system::robot::RobotOptions;
+use crate::system::robot::{RobotOptions, Scenario};
 use crate::system::{self, SystemError, SystemRun};
 
 /// The methods the demo compares.
@@ -50,6 +50,11 @@ pub struct DemoArgs {
     /// FMI version of the FMUs co-simulated: 2 or 3.
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
     pub fmi: u8,
+    /// The drives' error sources: default, backlash (a few Δθ, Δδ of play: the error model is
+    /// violated while the encoders see nothing), coarse-encoder (3600 counts per joint turn,
+    /// 10 µm: one count is Δθ, Δδ) or ideal.
+    #[arg(long, value_enum, default_value_t = Scenario::Default)]
+    pub scenario: Scenario,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
@@ -60,9 +65,17 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     demo(args).map_err(|e| e.to_string())
 }
 
-/// The CSV file of one method's run.
-pub fn csv_path(out_dir: &Path, method: Method) -> PathBuf {
-    out_dir.join(format!("system_{}.csv", method.name()))
+/// The CSV file of one method's run (`system_<method>.csv`, in a scenario other than the
+/// default `system_<scenario>_<method>.csv`).
+pub fn csv_path(out_dir: &Path, method: Method, scenario: Scenario) -> PathBuf {
+    match scenario {
+        Scenario::Default => out_dir.join(format!("system_{}.csv", method.name())),
+        other => out_dir.join(format!(
+            "system_{}_{}.csv",
+            other.name().replace('-', "_"),
+            method.name()
+        )),
+    }
 }
 
 fn bar(quiet: bool, total: u64, method: Method) -> ProgressBar {
@@ -95,11 +108,12 @@ fn demo(args: &DemoArgs) -> Result<(), SystemError> {
         );
     }
     println!(
-        "co-simulating {} + 4 x {}: trajectory I at phi = 0, one cycle per method, step {} s, {} coupling",
+        "co-simulating {} + 4 x {}: trajectory I at phi = 0, one cycle per method, step {} s, {} coupling, {} drives",
         fmus.manipulator.display(),
         fmus.drive.display(),
         args.step,
         args.coupling,
+        args.scenario,
     );
 
     // Unpacking the FMUs and loading their libraries is set-up, not simulation: done before the
@@ -115,7 +129,7 @@ fn demo(args: &DemoArgs) -> Result<(), SystemError> {
             step: args.step,
             output_interval: args.output_interval,
             threads,
-            ..RobotOptions::new(method)
+            ..RobotOptions::with_scenario(method, args.scenario)
         };
         let mut progress: Option<ProgressBar> = None;
         let run = system::run(&fmus, &mut cache, &options, args.coupling, |done, total| {
@@ -133,7 +147,7 @@ fn demo(args: &DemoArgs) -> Result<(), SystemError> {
     println!();
     print!(
         "{}",
-        table(&runs.iter().map(|r| r.summary).collect::<Vec<_>>())
+        table(&runs.iter().map(|r| r.summary.clone()).collect::<Vec<_>>())
     );
     println!();
     println!(
@@ -147,7 +161,7 @@ fn demo(args: &DemoArgs) -> Result<(), SystemError> {
         source,
     })?;
     for run in &runs {
-        let path = csv_path(&args.out_dir, run.summary.method);
+        let path = csv_path(&args.out_dir, run.summary.method, args.scenario);
         let file = File::create(&path).map_err(|source| SystemError::Io {
             path: path.clone(),
             source,

@@ -10,7 +10,7 @@ use crate::harness::master::FmuCache;
 use crate::harness::ssp::write_ssp;
 use crate::planning::method::Method;
 use crate::system::fmus::ensure_fmus;
-use crate::system::robot::{robot_system, RobotOptions};
+use crate::system::robot::{robot_system, RobotOptions, Scenario};
 use crate::system::SystemError;
 
 /// Options of `prrr ssp`.
@@ -25,6 +25,9 @@ pub struct SspArgs {
     /// Folder of the FMUs; they are packaged there from this build first if missing or stale.
     #[arg(long, default_value = "fmus")]
     pub fmu_dir: PathBuf,
+    /// The drives' error sources (as `prrr demo --scenario`).
+    #[arg(long, value_enum, default_value_t = Scenario::Default)]
+    pub scenario: Scenario,
     /// Communication step [s] of the default experiment.
     #[arg(long, default_value_t = 1e-3)]
     pub step: f64,
@@ -40,7 +43,7 @@ fn ssp(args: &SspArgs) -> Result<(), SystemError> {
     let (fmus, _) = ensure_fmus(&args.fmu_dir, FmiVersion::Fmi2)?;
     let options = RobotOptions {
         step: args.step,
-        ..RobotOptions::new(args.method)
+        ..RobotOptions::with_scenario(args.method, args.scenario)
     };
     let system = robot_system(&fmus, &mut FmuCache::new(), &options)?;
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {

@@ -66,7 +66,7 @@ pub fn run(
         ..MasterOptions::default()
     };
     let result = simulate_system(&system, cache, &master, progress)?;
-    let summary = Summary::of(options.method, &result)?;
+    let summary = Summary::of(options.method, options.scenario, &result)?;
     Ok(SystemRun {
         system,
         result,

@@ -1,4 +1,5 @@
-//! The co-simulated pose error next to its bounds, per method: one column per method, the
+//! The co-simulated pose error — physical (true joints) and as the encoders see it (measured
+//! joints) — next to its bounds, per method: one column per method, the
 //! translational error on top and the orientation error below, over time (SVG and PNG).
 //!
 //! Each curve is drawn through the largest value of each of [`BINS`] equal time bins, so the
@@ -16,7 +17,7 @@ use plotters::prelude::*;
 use plotters::style::FontStyle;
 
 use super::report::{column, label};
-use super::robot::MANIPULATOR;
+use super::robot::{Scenario, MANIPULATOR};
 use super::{SystemError, SystemRun};
 
 /// Time bins per curve.
@@ -27,6 +28,7 @@ const FAMILY: &str = "sans-serif";
 const BLUE: RGBColor = RGBColor(0, 114, 178);
 const ORANGE: RGBColor = RGBColor(230, 159, 0);
 const VERMILLION: RGBColor = RGBColor(213, 94, 0);
+const GREEN: RGBColor = RGBColor(0, 158, 115);
 const GRID: RGBColor = RGBColor(235, 235, 235);
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
@@ -49,6 +51,8 @@ struct Panel {
 pub struct SystemErrorFigure {
     /// Per run: the translational panel and the orientation panel.
     columns: Vec<[Panel; 2]>,
+    /// The drives' scenario of the runs (the file name says it unless it is the default).
+    scenario: Scenario,
 }
 
 /// `(t, value)` reduced to the largest finite value of each of `bins` equal time bins.
@@ -101,14 +105,23 @@ impl SystemErrorFigure {
                 Ok(bin_max(times, &values, BINS))
             };
             let panel =
-                |quantity: &str, y_label, names: [&str; 3], scale| -> Result<Panel, SystemError> {
+                |quantity: &str, y_label, names: [&str; 4], scale| -> Result<Panel, SystemError> {
                     Ok(Panel {
-                        title: format!("{} — {quantity}", label(run.summary.method)),
+                        title: match run.summary.scenario {
+                            Scenario::Default => {
+                                format!("{} — {quantity}", label(run.summary.method))
+                            }
+                            other => format!(
+                                "{} — {quantity} ({other} drives)",
+                                label(run.summary.method)
+                            ),
+                        },
                         y_label,
                         curves: [
                             ("linear bound (eq 14)", BLUE),
                             ("nonlinear worst case", ORANGE),
-                            ("co-simulated actual", VERMILLION),
+                            ("physical error (true joints)", VERMILLION),
+                            ("encoder view (measured joints)", GREEN),
                         ]
                         .into_iter()
                         .zip(names)
@@ -126,23 +139,29 @@ impl SystemErrorFigure {
                 panel(
                     "translational error",
                     "Δxy [mm]",
-                    ["err_xy", "nl_err_xy", "dev_xy"],
+                    ["err_xy", "nl_err_xy", "dev_phys_xy", "dev_xy"],
                     1e3,
                 )?,
                 panel(
                     "orientation error",
                     "|Δφ| [deg]",
-                    ["err_phi", "nl_err_phi", "dev_phi"],
+                    ["err_phi", "nl_err_phi", "dev_phys_phi", "dev_phi"],
                     180.0 / std::f64::consts::PI,
                 )?,
             ]);
         }
-        Ok(Self { columns })
+        let scenario = runs
+            .first()
+            .map_or(Scenario::Default, |r| r.summary.scenario);
+        Ok(Self { columns, scenario })
     }
 
     /// File name without extension.
-    pub fn file_stem(&self) -> &'static str {
-        "system_pose_error"
+    pub fn file_stem(&self) -> String {
+        match self.scenario {
+            Scenario::Default => "system_pose_error".into(),
+            other => format!("system_pose_error_{}", other.name().replace('-', "_")),
+        }
     }
 
     /// Canvas size [px].
@@ -200,7 +219,11 @@ impl SystemErrorFigure {
                     points,
                 } in &panel.curves
                 {
-                    let width = if *colour == VERMILLION { 1 } else { 3 };
+                    let width = if *colour == VERMILLION || *colour == GREEN {
+                        1
+                    } else {
+                        3
+                    };
                     chart
                         .draw_series(LineSeries::new(
                             points.iter().copied(),

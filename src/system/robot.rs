@@ -4,9 +4,12 @@
 //! Wiring per joint `j` (θ1, θ2, θ3, δ): manipulator setpoint → drive `position_ref`, its rate →
 //! `velocity_ff` (without feed-forward a P position loop lags by v/k_p), drive `position_meas` →
 //! manipulator `theta*_meas` / `delta_meas` (with `use_measured`), so that the manipulator's
-//! `dev_*` is the pose error the encoders see. Each drive starts where its setpoint starts (as a
-//! real machine is homed), read from a probe instance of the manipulator. The manipulator comes
-//! first in the component order.
+//! `dev_*` is the pose error the encoders see, drive `position` (the true, load-side joint) →
+//! `theta*_true` / `delta_true` (with `use_true`), so that `dev_phys_*` is the physical pose
+//! error, and the manipulator's inverse dynamics `tau*` / `f_delta` → drive `load_torque`, so the
+//! drives carry the robot (the 3RRR's δ carriage is clamped: its force is not wired). Each drive starts where its setpoint starts (as a real machine is
+//! homed), read from a probe instance of the manipulator. The manipulator comes first in the
+//! component order.
 
 use std::path::Path;
 
@@ -28,6 +31,10 @@ pub struct Joint {
     pub setpoint: &'static str,
     pub rate: &'static str,
     pub measured: &'static str,
+    /// The manipulator input of the true joint position.
+    pub truth: &'static str,
+    /// The manipulator output of the effort this joint carries.
+    pub load: &'static str,
     pub linear: bool,
 }
 
@@ -38,6 +45,8 @@ pub const JOINTS: [Joint; 4] = [
         setpoint: "theta1",
         rate: "theta1_dot",
         measured: "theta1_meas",
+        truth: "theta1_true",
+        load: "tau1",
         linear: false,
     },
     Joint {
@@ -45,6 +54,8 @@ pub const JOINTS: [Joint; 4] = [
         setpoint: "theta2",
         rate: "theta2_dot",
         measured: "theta2_meas",
+        truth: "theta2_true",
+        load: "tau2",
         linear: false,
     },
     Joint {
@@ -52,6 +63,8 @@ pub const JOINTS: [Joint; 4] = [
         setpoint: "theta3",
         rate: "theta3_dot",
         measured: "theta3_meas",
+        truth: "theta3_true",
+        load: "tau3",
         linear: false,
     },
     Joint {
@@ -59,6 +72,8 @@ pub const JOINTS: [Joint; 4] = [
         setpoint: "delta",
         rate: "delta_dot",
         measured: "delta_meas",
+        truth: "delta_true",
+        load: "f_delta",
         linear: true,
     },
 ];
@@ -83,10 +98,90 @@ pub const LINEAR_AXIS: [(&str, f64); 4] = [
 /// 2 %). It makes the drives, the largest cost of the system run, five times cheaper.
 pub const DRIVE_INTERNAL_STEP: f64 = 5e-4;
 
+/// The drives' error sources the demo can show (`prrr demo --scenario`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
+pub enum Scenario {
+    /// The drives' defaults.
+    Default,
+    /// A backlash of [`BACKLASH_COUNTS`] joint errors (Δθ, Δδ) between motor and joint: the
+    /// encoders (motor side) see the joints in position while the joints are not.
+    Backlash,
+    /// 3600 counts per joint revolution and 10 µm on δ: one count is the error model's Δθ, Δδ
+    /// (the drives before issue 16).
+    CoarseEncoder,
+    /// Near-ideal drives: no backlash, 2³¹ − 1 counts per revolution (per metre) and a 0.1 ms
+    /// internal step; the physical error tends to the following errors' image alone.
+    Ideal,
+}
+
+/// Backlash of the `backlash` scenario, in joint errors of the paper (Δθ = 0.1°, Δδ = 10 µm).
+pub const BACKLASH_COUNTS: f64 = 3.0;
+
+/// The paper's joint errors Δθ [rad] and Δδ [m] (the manipulator's `dtheta*`, `ddelta`).
+pub const DTHETA: f64 = std::f64::consts::PI / 1800.0;
+pub const DDELTA: f64 = 1e-5;
+
+impl Scenario {
+    pub const ALL: [Scenario; 4] = [
+        Scenario::Default,
+        Scenario::Backlash,
+        Scenario::CoarseEncoder,
+        Scenario::Ideal,
+    ];
+
+    /// Its name on the command line and in file names.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scenario::Default => "default",
+            Scenario::Backlash => "backlash",
+            Scenario::CoarseEncoder => "coarse-encoder",
+            Scenario::Ideal => "ideal",
+        }
+    }
+
+    /// The drive parameters this scenario sets on a rotary (`linear` false) or the linear axis.
+    pub fn drive_parameters(self, linear: bool) -> Vec<(String, Value)> {
+        let real = |name: &str, x: f64| (name.to_string(), Value::Real(x));
+        let int = |name: &str, n: i64| (name.to_string(), Value::Integer(n));
+        let counts = if linear {
+            "counts_per_metre"
+        } else {
+            "counts_per_rev"
+        };
+        match self {
+            Scenario::Default => Vec::new(),
+            Scenario::Backlash => vec![real(
+                "backlash",
+                BACKLASH_COUNTS * if linear { DDELTA } else { DTHETA },
+            )],
+            Scenario::CoarseEncoder => {
+                vec![int(counts, if linear { 100_000 } else { 3600 })]
+            }
+            Scenario::Ideal => vec![int(counts, i64::from(i32::MAX)), real("backlash", 0.0)],
+        }
+    }
+
+    /// The drives' internal step of this scenario [s] (`ideal`: 0.1 ms).
+    pub fn drive_step(self) -> f64 {
+        match self {
+            Scenario::Ideal => 1e-4,
+            _ => DRIVE_INTERNAL_STEP,
+        }
+    }
+}
+
+impl std::fmt::Display for Scenario {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// What to build.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobotOptions {
     pub method: Method,
+    /// The drives' error sources.
+    pub scenario: Scenario,
     /// Communication step [s].
     pub step: f64,
     /// Let the manipulator compute the nonlinear worst case (16 forward kinematics per step).
@@ -101,15 +196,25 @@ pub struct RobotOptions {
 
 impl RobotOptions {
     /// The demo's settings: 1 ms step, nonlinear worst case on, drives at
-    /// [`DRIVE_INTERNAL_STEP`], every step recorded, one thread.
+    /// [`DRIVE_INTERNAL_STEP`], every step recorded, one thread, the default scenario.
     pub fn new(method: Method) -> Self {
         Self {
             method,
+            scenario: Scenario::Default,
             step: 1e-3,
             compute_nonlinear: true,
             drive_step: DRIVE_INTERNAL_STEP,
             output_interval: 0.0,
             threads: 1,
+        }
+    }
+
+    /// [`RobotOptions::new`] with the drives of `scenario` (and its internal step).
+    pub fn with_scenario(method: Method, scenario: Scenario) -> Self {
+        Self {
+            scenario,
+            drive_step: scenario.drive_step(),
+            ..Self::new(method)
         }
     }
 
@@ -149,6 +254,7 @@ pub fn manipulator_parameters(options: &RobotOptions) -> Vec<(String, Value)> {
             Value::Integer(criterion_value(options.method)),
         ),
         ("use_measured".into(), Value::Boolean(true)),
+        ("use_true".into(), Value::Boolean(true)),
         (
             "compute_nonlinear".into(),
             Value::Boolean(options.compute_nonlinear),
@@ -197,7 +303,9 @@ pub fn system_from(fmus: &FmuSet, options: &RobotOptions, start: &Start) -> Syst
         JOINTS
             .iter()
             .zip(&start.joints)
-            .map(|(joint, &initial)| (joint.measured.to_string(), Value::Real(initial))),
+            .flat_map(|(joint, &initial)| {
+                [joint.measured, joint.truth].map(|name| (name.to_string(), Value::Real(initial)))
+            }),
     );
     let mut components = vec![Component {
         name: MANIPULATOR.into(),
@@ -222,6 +330,7 @@ pub fn system_from(fmus: &FmuSet, options: &RobotOptions, start: &Start) -> Syst
                     .map(|&(name, value)| (name.to_string(), Value::Real(value))),
             );
         }
+        parameters.extend(options.scenario.drive_parameters(joint.linear));
         parameters.push(("internal_step".into(), Value::Real(options.drive_step)));
         parameters.push(("initial_position".into(), Value::Real(initial)));
         components.push(Component {
@@ -245,6 +354,15 @@ pub fn system_from(fmus: &FmuSet, options: &RobotOptions, start: &Start) -> Syst
             (joint.drive, "position_meas"),
             (MANIPULATOR, joint.measured),
         ));
+        connections.push(wire((joint.drive, "position"), (MANIPULATOR, joint.truth)));
+        // The non-redundant 3RRR has no prismatic actuator: its A1 is fixed (the carriage is
+        // clamped), so the δ force goes into the frame, not into the δ drive, which holds 0.
+        if !(joint.linear && options.method == Method::NonRedundant) {
+            connections.push(wire(
+                (MANIPULATOR, joint.load),
+                (joint.drive, "load_torque"),
+            ));
+        }
     }
     System {
         name: format!("prrr-{}", options.method.name()),
@@ -260,14 +378,22 @@ pub fn system_from(fmus: &FmuSet, options: &RobotOptions, start: &Start) -> Syst
 
 /// The manipulator outputs recorded by the demo, in CSV column order.
 #[rustfmt::skip]
-pub const MANIPULATOR_RECORDED: [&str; 19] = [
+pub const MANIPULATOR_RECORDED: [&str; 29] = [
     "x", "y", "phi", "theta1", "theta2", "theta3", "delta", "segment", "switching",
     "err_x", "err_y", "err_xy", "err_phi", "nl_err_xy", "nl_err_phi",
     "dev_x", "dev_y", "dev_xy", "dev_phi",
+    "dev_phys_x", "dev_phys_y", "dev_phys_xy", "dev_phys_phi",
+    "tau1", "tau2", "tau3", "f_delta", "wait_time", "waiting",
 ];
 
 /// The drive outputs recorded per joint.
-pub const DRIVE_RECORDED: [&str; 4] = ["following_error", "position_meas", "position", "saturated"];
+pub const DRIVE_RECORDED: [&str; 5] = [
+    "following_error",
+    "position_meas",
+    "position",
+    "saturated",
+    "in_position",
+];
 
 /// Everything the demo records: the manipulator's desired pose, setpoints, bounds and actual
 /// deviation, and each drive's following error, measured and true position and saturation flag.
