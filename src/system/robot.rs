@@ -109,10 +109,19 @@ pub enum Scenario {
     /// 3600 counts per joint revolution and 10 µm on δ: one count is the error model's Δθ, Δδ
     /// (the drives before issue 16).
     CoarseEncoder,
-    /// Near-ideal drives: no backlash, 2³¹ − 1 counts per revolution (per metre) and a 0.1 ms
-    /// internal step; the physical error tends to the following errors' image alone.
+    /// Near-ideal drives: no backlash, 2³¹ − 1 counts per revolution (per metre) and a servo
+    /// ten times stiffer than the default ([`IDEAL_SERVO`]) on a 10 µs internal step: the
+    /// physical error tends to zero.
     Ideal,
 }
+
+/// The `ideal` scenario's servo: position gain 300 1/s, velocity bandwidth 5000 rad/s, integral
+/// time 1 ms (ten times the drive's defaults).
+pub const IDEAL_SERVO: [(&str, f64); 3] = [
+    ("position_gain", 300.0),
+    ("velocity_bandwidth", 5000.0),
+    ("integral_time", 1e-3),
+];
 
 /// Backlash of the `backlash` scenario, in joint errors of the paper (Δθ = 0.1°, Δδ = 10 µm).
 pub const BACKLASH_COUNTS: f64 = 3.0;
@@ -157,14 +166,18 @@ impl Scenario {
             Scenario::CoarseEncoder => {
                 vec![int(counts, if linear { 100_000 } else { 3600 })]
             }
-            Scenario::Ideal => vec![int(counts, i64::from(i32::MAX)), real("backlash", 0.0)],
+            Scenario::Ideal => {
+                let mut p = vec![int(counts, i64::from(i32::MAX)), real("backlash", 0.0)];
+                p.extend(IDEAL_SERVO.iter().map(|&(name, x)| real(name, x)));
+                p
+            }
         }
     }
 
-    /// The drives' internal step of this scenario [s] (`ideal`: 0.1 ms).
+    /// The drives' internal step of this scenario [s] (`ideal`: 10 µs, ω_v·Δt = 0.05).
     pub fn drive_step(self) -> f64 {
         match self {
-            Scenario::Ideal => 1e-4,
+            Scenario::Ideal => 1e-5,
             _ => DRIVE_INTERNAL_STEP,
         }
     }

@@ -699,6 +699,7 @@ fn dependency_configurations(p: &Prepared) -> Vec<Settings> {
                 ("operating_mode", I32(1)),
                 ("delta_source", I32(source)),
                 ("use_measured", Bool(measured)),
+                ("use_true", Bool(measured)),
                 ("compute_nonlinear", Bool(1)),
                 // A wide δ range, so that delta_cmd can make the pose unreachable.
                 ("delta_min", F64(-2.0)),
@@ -774,13 +775,18 @@ fn declared_dependencies_equal_the_observed_ones() {
                 let mut points =
                     vec![first.unwrap_or_else(|| panic!("{base:?}: {:?}", inst.news()))];
                 assert!(matches!(inst.step(0.0, H), OK | WARNING));
-                // Measured joints at the commanded ones, so that forward kinematics converges.
+                // Measured (and true) joints at the commanded ones, so that forward kinematics
+                // converges.
                 if model.info().name == "manipulator" {
                     for (meas, of) in [
                         ("theta1_meas", "theta1"),
                         ("theta2_meas", "theta2"),
                         ("theta3_meas", "theta3"),
                         ("delta_meas", "delta"),
+                        ("theta1_true", "theta1"),
+                        ("theta2_true", "theta2"),
+                        ("theta3_true", "theta3"),
+                        ("delta_true", "delta"),
                     ] {
                         let (_, x) = inst.get(var(model, of));
                         assert_eq!(inst.set(var(model, meas).vr, x), OK);

@@ -44,6 +44,7 @@ mod plots;
 mod shipped_binaries;
 mod simulate;
 mod system;
+mod system_errors;
 mod table3_reference;
 mod tiny_model;
 mod tolerance;

@@ -754,7 +754,7 @@ fn measured_joints_that_close_no_loop_warn_on_read_and_hold_the_actual_pose() {
         let warned = warnings_since(&m, mark);
         assert_eq!(warned.len(), 1, "{warned:?}");
         assert!(
-            warned[0].contains("holding the last actual pose"),
+            warned[0].contains("holding the last pose found"),
             "{warned:?}"
         );
         assert_eq!(held, good, "the last actual pose is held");

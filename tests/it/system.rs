@@ -179,8 +179,24 @@ fn the_actual_pose_error_is_the_encoders_error_inside_the_worst_case() {
 
 #[test]
 fn gauss_seidel_differs_from_jacobi_by_the_one_step_lead_of_the_reference() {
-    let jacobi = run(Method::Gain, Coupling::Jacobi, DRIVE_INTERNAL_STEP);
-    let gauss_seidel = run(Method::Gain, Coupling::GaussSeidel, DRIVE_INTERNAL_STEP);
+    // Without the in-position handshake: its waits end at other steps in the two couplings,
+    // which shifts the rest of the schedule by whole steps.
+    let without_handshake = |coupling| {
+        let mut cache = FmuCache::new();
+        let mut system =
+            robot_system(fmus(), &mut cache, &RobotOptions::new(Method::Gain)).unwrap();
+        system.components[0]
+            .parameters
+            .push(("wait_in_position".into(), Value::Boolean(false)));
+        let master = MasterOptions {
+            coupling,
+            record: recorded(),
+            ..MasterOptions::default()
+        };
+        simulate_system(&system, &mut cache, &master, |_, _| {}).unwrap()
+    };
+    let jacobi = without_handshake(Coupling::Jacobi);
+    let gauss_seidel = without_handshake(Coupling::GaussSeidel);
     assert_eq!(jacobi.times, gauss_seidel.times);
     for joint in &JOINTS {
         // Gauss–Seidel (manipulator first) hands each drive r(t_k+1) instead of r(t_k): the

@@ -94,7 +94,8 @@ def test_the_archive_is_valid_ssp_1_0(work):
         for binding in c.parameterBindings:
             assert binding.source in names and binding.parameterValues
     kinds = {(c.name, k.name): k.kind for c in components.values() for k in c.connectors}
-    assert len(ssd.system.connections) == 12
+    # Per joint: setpoint, rate, measured and true position, load (the gain pattern loads δ too).
+    assert len(ssd.system.connections) == 20
     for connection in ssd.system.connections:
         assert kinds[(connection.startElement, connection.startConnector)] == "output"
         assert kinds[(connection.endElement, connection.endConnector)] == "input"

@@ -215,11 +215,25 @@ impl Follow {
         // Rates of the commanded configuration over the last communication step (backward
         // difference); a switch's δ rate is known exactly.
         let reference = [pose.x, pose.y, pose.phi, delta];
-        let rate: [f64; 4] = match self.previous_reference {
-            Some((t0, r0)) if t > t0 => std::array::from_fn(|k| (reference[k] - r0[k]) / (t - t0)),
-            _ => self.reference_rate,
+        // The accelerations as `step` will store them: the change of the rate over the same
+        // interval (so that re-evaluating at the end of a step, or after a restore, reads the
+        // same loads).
+        let (rate, acc): ([f64; 4], [f64; 4]) = match self.previous_reference {
+            Some((t0, r0)) if t > t0 => {
+                let rate: [f64; 4] = std::array::from_fn(|k| (reference[k] - r0[k]) / (t - t0));
+                let old = self.reference_rate;
+                let acc = std::array::from_fn(|k| {
+                    let a = (rate[k] - old[k]) / (t - t0);
+                    if a.is_finite() {
+                        a
+                    } else {
+                        0.0
+                    }
+                });
+                (rate, acc)
+            }
+            _ => (self.reference_rate, self.reference_acceleration),
         };
-        let acc = self.reference_acceleration;
         let switched = c.delta_source == DeltaSource::Switched;
         Command {
             pose,
