@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="prrr drive: position-controlled servo axis" guid="76365e12a234c4ac68826c16a3c48f55" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: inertia with viscous and Coulomb friction, optional backlash, cascaded P/PI controller with saturation, quantising incremental encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="prrr_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+<fmiModelDescription fmiVersion="2.0" modelName="prrr drive: position-controlled servo axis" guid="44b62c53abf17e38be0126a838843b4c" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="prrr_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="s">
       <BaseUnit s="1"/>
@@ -8,6 +8,9 @@
     </Unit>
     <Unit name="1/s">
       <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -55,8 +58,8 @@
     <ScalarVariable name="axis_kind" valueReference="20" description="0 = rotary joint (rad, N.m, kg.m2), 1 = linear axis (m, N, kg)" causality="parameter" variability="fixed">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="inertia" valueReference="21" description="Moving inertia at the axis [kg.m2 | kg]" causality="parameter" variability="fixed">
-      <Real min="1e-9" max="1000000.0" start="0.05"/>
+    <ScalarVariable name="inertia" valueReference="21" description="Inertia at the joint moved by the drive besides the rotor and not in load_torque (gear output side) [kg.m2 | kg]" causality="parameter" variability="fixed">
+      <Real min="1e-9" max="1000000.0" start="0.005"/>
     </ScalarVariable>
     <ScalarVariable name="viscous_friction" valueReference="22" description="Viscous friction coefficient [N.m.s/rad | N.s/m]" causality="parameter" variability="fixed">
       <Real min="0.0" max="1000000000.0" start="0.01"/>
@@ -71,16 +74,16 @@
       <Real min="0.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="effort_limit" valueReference="26" description="Actuator saturation |torque| &lt;= effort_limit [N.m | N]" causality="parameter" variability="fixed">
-      <Real min="1e-9" max="1000000000.0" start="40.0"/>
+      <Real min="1e-9" max="1000000000.0" start="25.0"/>
     </ScalarVariable>
     <ScalarVariable name="position_gain" valueReference="27" description="Position loop gain k_p" causality="parameter" variability="tunable">
-      <Real unit="1/s" min="0.0" max="10000.0" start="30.0"/>
+      <Real unit="1/s" min="0.0" max="10000.0" start="125.0"/>
     </ScalarVariable>
     <ScalarVariable name="velocity_bandwidth" valueReference="28" description="Velocity loop bandwidth w_v (gain K_v = inertia * w_v)" causality="parameter" variability="tunable">
       <Real unit="1/s" min="0.0" max="1000000.0" start="500.0"/>
     </ScalarVariable>
     <ScalarVariable name="integral_time" valueReference="29" description="Velocity loop integral time T_i" causality="parameter" variability="tunable">
-      <Real unit="s" displayUnit="ms" min="1e-6" max="1000000.0" start="0.01"/>
+      <Real unit="s" displayUnit="ms" min="1e-6" max="1000000.0" start="0.008"/>
     </ScalarVariable>
     <ScalarVariable name="counts_per_rev" valueReference="30" description="Encoder counts per revolution (rotary axis; 3600 = 0.1 deg)" causality="parameter" variability="fixed">
       <Integer min="1" max="2147483647" start="3600"/>
@@ -88,7 +91,7 @@
     <ScalarVariable name="counts_per_metre" valueReference="31" description="Encoder counts per metre (linear axis; 100000 = 10 um)" causality="parameter" variability="fixed">
       <Integer min="1" max="2147483647" start="100000"/>
     </ScalarVariable>
-    <ScalarVariable name="internal_step" valueReference="32" description="Fixed internal integration and control step; one doStep performs at most 1000000 internal steps (larger communication steps are discarded: retry smaller)" causality="parameter" variability="fixed">
+    <ScalarVariable name="internal_step" valueReference="32" description="Largest integration step: the plant is integrated with ceil(sample_time / internal_step) equal steps per controller sample; one doStep performs at most 1000000 of them (larger communication steps are discarded: retry smaller)" causality="parameter" variability="fixed">
       <Real unit="s" displayUnit="ms" min="1e-7" max="0.01" start="0.0001"/>
     </ScalarVariable>
     <ScalarVariable name="initial_position" valueReference="33" description="Motor and joint position at the start time [rad | m]; it must lie within the encoder&apos;s Int32 count range" causality="parameter" variability="fixed">
@@ -106,13 +109,46 @@
     <ScalarVariable name="torque_ff" valueReference="51" description="Effort feed-forward added to the controller output before the limit [N.m | N]" causality="input" variability="continuous">
       <Real min="-10000000000.0" max="10000000000.0" start="0.0"/>
     </ScalarVariable>
+    <ScalarVariable name="acceleration_ff" valueReference="52" description="Acceleration feed-forward: total_inertia * acceleration_ff is added to the controller output before the limit [rad/s2 | m/s2]" causality="input" variability="continuous">
+      <Real min="-10000000000.0" max="10000000000.0" start="0.0"/>
+    </ScalarVariable>
     <ScalarVariable name="in_position" valueReference="60" description="|position_ref - position_meas| &lt;= in_position_window and |velocity| &lt;= position_gain * in_position_window" causality="output" variability="discrete">
       <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="velocity_estimate" valueReference="61" description="Velocity the controller uses: encoder count differences over sample_time, first-order filtered [rad/s | m/s]" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="torque_command" valueReference="62" description="Effort command of the last tick, limited; the current loop follows it from the next tick on [N.m | N]" causality="output" variability="continuous">
+      <Real/>
     </ScalarVariable>
     <ScalarVariable name="in_position_window" valueReference="70" description="Window of in_position; 0 = one joint error quantum of the paper: 0.1 deg (rotary) or 10 um (linear) [rad | m]" causality="parameter" variability="fixed">
       <Real min="0.0" max="10000000000.0" start="0.0"/>
     </ScalarVariable>
+    <ScalarVariable name="gear_ratio" valueReference="71" description="Motor radians per joint radian (rotary) or per metre (linear: 2*pi / screw lead) [1 | rad/m]" causality="parameter" variability="fixed">
+      <Real min="0.001" max="1000000.0" start="50.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="encoder_counts" valueReference="72" description="Motor encoder counts per motor revolution (joint_quantum = 2*pi / (gear_ratio * encoder_counts)); 0 = the former joint-side encoder of counts_per_rev / counts_per_metre" causality="parameter" variability="fixed">
+      <Integer min="0" max="2147483647" start="131072"/>
+    </ScalarVariable>
+    <ScalarVariable name="rotor_inertia" valueReference="73" description="Motor rotor inertia (with the gear&apos;s input side); reflected to the joint as gear_ratio^2 * rotor_inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="1000.0" start="4e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="sample_time" valueReference="74" description="Controller sample time: ticks at t0 + k * sample_time; the plant is integrated with ceil(sample_time / internal_step) equal steps per sample" causality="parameter" variability="fixed">
+      <Real unit="s" displayUnit="ms" min="1e-6" max="0.01" start="0.00025"/>
+    </ScalarVariable>
+    <ScalarVariable name="velocity_filter_time" valueReference="75" description="Time constant of the first-order filter of the encoder velocity estimate; 0 = unfiltered count differences" causality="parameter" variability="fixed">
+      <Real unit="s" displayUnit="ms" min="0.0" max="1.0" start="0.00025"/>
+    </ScalarVariable>
+    <ScalarVariable name="current_time_constant" valueReference="76" description="Time constant of the current (torque) loop, a first-order lag; 0 = ideal" causality="parameter" variability="fixed">
+      <Real unit="s" displayUnit="ms" min="0.0" max="1.0" start="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="speed_limit" valueReference="77" description="Limit of the velocity command |position loop + velocity_ff| [rad/s | m/s]" causality="parameter" variability="fixed">
+      <Real min="1e-9" max="10000000000.0" start="10.0"/>
+    </ScalarVariable>
     <ScalarVariable name="joint_quantum" valueReference="90" description="Position quantum of the encoder seen at the joint [rad | m]" causality="calculatedParameter" variability="fixed">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="total_inertia" valueReference="91" description="J = inertia + gear_ratio^2 * rotor_inertia, the inertia the plant and the velocity loop gain use [kg.m2 | kg]" causality="calculatedParameter" variability="fixed">
       <Real/>
     </ScalarVariable>
   </ModelVariables>
@@ -126,7 +162,9 @@
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
-      <Unknown index="30" dependencies="2"/>
+      <Unknown index="31" dependencies="2"/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="4"/>
@@ -138,8 +176,11 @@
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="27"/>
-      <Unknown index="30"/>
+      <Unknown index="31"/>
       <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

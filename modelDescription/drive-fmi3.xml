@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="prrr drive: position-controlled servo axis" instantiationToken="e05655a7f0555aef16518e8723e8ef36" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: inertia with viscous and Coulomb friction, optional backlash, cascaded P/PI controller with saturation, quantising incremental encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="prrr drive: position-controlled servo axis" instantiationToken="3f6bb96dbf870b44a6361eeedc7b942f" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="prrr_drive" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -9,11 +9,15 @@
     <Unit name="1/s">
       <BaseUnit s="-1"/>
     </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <Float64Type name="Time_si" quantity="Time" unit="s"/>
     <Float64Type name="Frequency" quantity="Frequency" unit="1/s"/>
     <Float64Type name="Time" quantity="Time" unit="s" displayUnit="ms"/>
+    <Float64Type name="MomentOfInertia" quantity="MomentOfInertia" unit="kg.m2"/>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Instance and model events (initialization, resources, tunable changes)"/>
@@ -36,26 +40,37 @@
     <Boolean name="saturated" valueReference="16" description="Effort limited in the last internal step" causality="output" variability="discrete"/>
     <Float64 name="motor_position" valueReference="17" description="True motor position, before backlash [rad | m]" causality="output" variability="continuous"/>
     <Int32 name="axis_kind" valueReference="20" description="0 = rotary joint (rad, N.m, kg.m2), 1 = linear axis (m, N, kg)" causality="parameter" variability="fixed" min="0" max="1" start="0"/>
-    <Float64 name="inertia" valueReference="21" description="Moving inertia at the axis [kg.m2 | kg]" causality="parameter" variability="fixed" min="1e-9" max="1000000.0" start="0.05"/>
+    <Float64 name="inertia" valueReference="21" description="Inertia at the joint moved by the drive besides the rotor and not in load_torque (gear output side) [kg.m2 | kg]" causality="parameter" variability="fixed" min="1e-9" max="1000000.0" start="0.005"/>
     <Float64 name="viscous_friction" valueReference="22" description="Viscous friction coefficient [N.m.s/rad | N.s/m]" causality="parameter" variability="fixed" min="0.0" max="1000000000.0" start="0.01"/>
     <Float64 name="coulomb_friction" valueReference="23" description="Coulomb friction effort [N.m | N]" causality="parameter" variability="fixed" min="0.0" max="1000000000.0" start="0.2"/>
     <Float64 name="coulomb_velocity" valueReference="24" description="Velocity scale of the smooth Coulomb friction tanh(v/v_s) [rad/s | m/s]" causality="parameter" variability="fixed" min="1e-9" max="1000000.0" start="0.01"/>
     <Float64 name="backlash" valueReference="25" description="Backlash (total play) between motor and joint; 0 = none [rad | m]" causality="parameter" variability="fixed" min="0.0" max="1000.0" start="0.0"/>
-    <Float64 name="effort_limit" valueReference="26" description="Actuator saturation |torque| &lt;= effort_limit [N.m | N]" causality="parameter" variability="fixed" min="1e-9" max="1000000000.0" start="40.0"/>
-    <Float64 name="position_gain" valueReference="27" description="Position loop gain k_p" causality="parameter" variability="tunable" declaredType="Frequency" min="0.0" max="10000.0" start="30.0"/>
+    <Float64 name="effort_limit" valueReference="26" description="Actuator saturation |torque| &lt;= effort_limit [N.m | N]" causality="parameter" variability="fixed" min="1e-9" max="1000000000.0" start="25.0"/>
+    <Float64 name="position_gain" valueReference="27" description="Position loop gain k_p" causality="parameter" variability="tunable" declaredType="Frequency" min="0.0" max="10000.0" start="125.0"/>
     <Float64 name="velocity_bandwidth" valueReference="28" description="Velocity loop bandwidth w_v (gain K_v = inertia * w_v)" causality="parameter" variability="tunable" declaredType="Frequency" min="0.0" max="1000000.0" start="500.0"/>
-    <Float64 name="integral_time" valueReference="29" description="Velocity loop integral time T_i" causality="parameter" variability="tunable" declaredType="Time" min="1e-6" max="1000000.0" start="0.01"/>
+    <Float64 name="integral_time" valueReference="29" description="Velocity loop integral time T_i" causality="parameter" variability="tunable" declaredType="Time" min="1e-6" max="1000000.0" start="0.008"/>
     <Int32 name="counts_per_rev" valueReference="30" description="Encoder counts per revolution (rotary axis; 3600 = 0.1 deg)" causality="parameter" variability="fixed" min="1" max="2147483647" start="3600"/>
     <Int32 name="counts_per_metre" valueReference="31" description="Encoder counts per metre (linear axis; 100000 = 10 um)" causality="parameter" variability="fixed" min="1" max="2147483647" start="100000"/>
-    <Float64 name="internal_step" valueReference="32" description="Fixed internal integration and control step; one doStep performs at most 1000000 internal steps (larger communication steps are discarded: retry smaller)" causality="parameter" variability="fixed" declaredType="Time" min="1e-7" max="0.01" start="0.0001"/>
+    <Float64 name="internal_step" valueReference="32" description="Largest integration step: the plant is integrated with ceil(sample_time / internal_step) equal steps per controller sample; one doStep performs at most 1000000 of them (larger communication steps are discarded: retry smaller)" causality="parameter" variability="fixed" declaredType="Time" min="1e-7" max="0.01" start="0.0001"/>
     <Float64 name="initial_position" valueReference="33" description="Motor and joint position at the start time [rad | m]; it must lie within the encoder&apos;s Int32 count range" causality="parameter" variability="fixed" min="-10000000000.0" max="10000000000.0" start="0.0"/>
     <Float64 name="position_modulo" valueReference="34" description="Modulo axis: the position error is taken in (-m/2, m/2] of this span, so a reference given as an angle in one turn (2*pi) is reached the short way across the wrap; 0 = off, else at least encoder_quantum [rad | m]" causality="parameter" variability="fixed" min="0.0" max="10000000000.0" start="0.0"/>
     <Float64 name="encoder_quantum" valueReference="40" description="Position quantum of the encoder, 2*pi/counts_per_rev or 1/counts_per_metre [rad | m]" causality="calculatedParameter" variability="fixed"/>
     <Float64 name="load_torque" valueReference="50" description="Effort the mechanism demands at the joint (inverse-dynamics torque or force); it opposes the actuator: J a = torque - load_torque - friction [N.m | N]" causality="input" variability="continuous" min="-10000000000.0" max="10000000000.0" start="0.0"/>
     <Float64 name="torque_ff" valueReference="51" description="Effort feed-forward added to the controller output before the limit [N.m | N]" causality="input" variability="continuous" min="-10000000000.0" max="10000000000.0" start="0.0"/>
+    <Float64 name="acceleration_ff" valueReference="52" description="Acceleration feed-forward: total_inertia * acceleration_ff is added to the controller output before the limit [rad/s2 | m/s2]" causality="input" variability="continuous" min="-10000000000.0" max="10000000000.0" start="0.0"/>
     <Boolean name="in_position" valueReference="60" description="|position_ref - position_meas| &lt;= in_position_window and |velocity| &lt;= position_gain * in_position_window" causality="output" variability="discrete"/>
+    <Float64 name="velocity_estimate" valueReference="61" description="Velocity the controller uses: encoder count differences over sample_time, first-order filtered [rad/s | m/s]" causality="output" variability="continuous"/>
+    <Float64 name="torque_command" valueReference="62" description="Effort command of the last tick, limited; the current loop follows it from the next tick on [N.m | N]" causality="output" variability="continuous"/>
     <Float64 name="in_position_window" valueReference="70" description="Window of in_position; 0 = one joint error quantum of the paper: 0.1 deg (rotary) or 10 um (linear) [rad | m]" causality="parameter" variability="fixed" min="0.0" max="10000000000.0" start="0.0"/>
+    <Float64 name="gear_ratio" valueReference="71" description="Motor radians per joint radian (rotary) or per metre (linear: 2*pi / screw lead) [1 | rad/m]" causality="parameter" variability="fixed" min="0.001" max="1000000.0" start="50.0"/>
+    <Int32 name="encoder_counts" valueReference="72" description="Motor encoder counts per motor revolution (joint_quantum = 2*pi / (gear_ratio * encoder_counts)); 0 = the former joint-side encoder of counts_per_rev / counts_per_metre" causality="parameter" variability="fixed" min="0" max="2147483647" start="131072"/>
+    <Float64 name="rotor_inertia" valueReference="73" description="Motor rotor inertia (with the gear&apos;s input side); reflected to the joint as gear_ratio^2 * rotor_inertia" causality="parameter" variability="fixed" declaredType="MomentOfInertia" min="0.0" max="1000.0" start="4e-6"/>
+    <Float64 name="sample_time" valueReference="74" description="Controller sample time: ticks at t0 + k * sample_time; the plant is integrated with ceil(sample_time / internal_step) equal steps per sample" causality="parameter" variability="fixed" declaredType="Time" min="1e-6" max="0.01" start="0.00025"/>
+    <Float64 name="velocity_filter_time" valueReference="75" description="Time constant of the first-order filter of the encoder velocity estimate; 0 = unfiltered count differences" causality="parameter" variability="fixed" declaredType="Time" min="0.0" max="1.0" start="0.00025"/>
+    <Float64 name="current_time_constant" valueReference="76" description="Time constant of the current (torque) loop, a first-order lag; 0 = ideal" causality="parameter" variability="fixed" declaredType="Time" min="0.0" max="1.0" start="0.0001"/>
+    <Float64 name="speed_limit" valueReference="77" description="Limit of the velocity command |position loop + velocity_ff| [rad/s | m/s]" causality="parameter" variability="fixed" min="1e-9" max="10000000000.0" start="10.0"/>
     <Float64 name="joint_quantum" valueReference="90" description="Position quantum of the encoder seen at the joint [rad | m]" causality="calculatedParameter" variability="fixed"/>
+    <Float64 name="total_inertia" valueReference="91" description="J = inertia + gear_ratio^2 * rotor_inertia, the inertia the plant and the velocity loop gain use [kg.m2 | kg]" causality="calculatedParameter" variability="fixed"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies=""/>
@@ -67,6 +82,8 @@
     <Output valueReference="16" dependencies=""/>
     <Output valueReference="17" dependencies=""/>
     <Output valueReference="60" dependencies="1"/>
+    <Output valueReference="61" dependencies=""/>
+    <Output valueReference="62" dependencies=""/>
     <InitialUnknown valueReference="10"/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>
@@ -77,6 +94,9 @@
     <InitialUnknown valueReference="17"/>
     <InitialUnknown valueReference="40"/>
     <InitialUnknown valueReference="60"/>
+    <InitialUnknown valueReference="61"/>
+    <InitialUnknown valueReference="62"/>
     <InitialUnknown valueReference="90"/>
+    <InitialUnknown valueReference="91"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -58,15 +58,10 @@ fn a_step_response_is_identical_through_fmi2_and_fmi3() {
     assert_eq!(a.names, b.names);
     assert_eq!(a.times, b.times);
     assert_eq!(a.values, b.values, "one model core behind both ABIs");
-    // The loop closes on the encoder: the axis settles to within one count (3600 per rev).
+    // (That it settles is drive_physics::step_response_settles_within_one_encoder_quantum's.)
     let measured = a.column("position_meas").unwrap();
     assert_eq!(measured[0], 0.0);
-    let quantum = std::f64::consts::TAU / 3600.0;
-    assert!(
-        (measured[500] - 0.1).abs() <= quantum,
-        "settles: {}",
-        measured[500]
-    );
+    assert!(measured[500] > 0.0, "the setpoint moved the axis");
 }
 
 #[test]

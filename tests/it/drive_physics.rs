@@ -50,11 +50,14 @@ fn run(d: &mut Instance, h: f64, n: usize, mut each: impl FnMut(&mut Instance)) 
 #[test]
 fn step_response_settles_within_one_encoder_quantum() {
     let mut d = drive(&[], &[]);
-    let q = get(&mut d, vr::ENCODER_QUANTUM.vr());
-    assert!(
-        (q - 2.0 * std::f64::consts::PI / 3600.0).abs() < 1e-15,
-        "0.1 deg default"
+    let q = get(&mut d, vr::JOINT_QUANTUM.vr());
+    assert_eq!(
+        q,
+        2.0 * std::f64::consts::PI / (50.0 * 131_072.0),
+        "2^17 counts per motor turn behind a 50:1 gear"
     );
+    assert_eq!(get(&mut d, vr::ENCODER_QUANTUM.vr()), q);
+    assert_eq!(get(&mut d, vr::TOTAL_INERTIA.vr()), 0.005 + 2500.0 * 4e-6);
     set(&mut d, vr::POSITION_REF.vr(), 1.0);
     let mut peak: f64 = 0.0;
     run(&mut d, 1e-3, 500, |d| {
@@ -75,9 +78,27 @@ fn step_response_settles_within_one_encoder_quantum() {
 
 #[test]
 fn encoder_quantises_to_its_resolution() {
-    let mut d = drive(&[], &[(vr::COUNTS_PER_REV.vr(), 360)]);
+    // The motor encoder behind the gear: 2 pi / (gear * counts).
+    let d = drive(
+        &[(vr::GEAR_RATIO.vr(), 4.0)],
+        &[(vr::ENCODER_COUNTS.vr(), 90)],
+    );
+    let mut d = d;
+    assert_eq!(
+        get(&mut d, vr::JOINT_QUANTUM.vr()),
+        2.0 * std::f64::consts::PI / 360.0
+    );
+    // encoder_counts = 0: the former joint-side encoder of counts_per_rev, whatever the gear.
+    let mut d = drive(
+        &[(vr::GEAR_RATIO.vr(), 7.0)],
+        &[(vr::COUNTS_PER_REV.vr(), 360), (vr::ENCODER_COUNTS.vr(), 0)],
+    );
     let q = std::f64::consts::PI / 180.0;
     assert!((get(&mut d, vr::ENCODER_QUANTUM.vr()) - q).abs() < 1e-15);
+    assert_eq!(
+        get(&mut d, vr::JOINT_QUANTUM.vr()),
+        get(&mut d, vr::ENCODER_QUANTUM.vr())
+    );
     set(&mut d, vr::POSITION_REF.vr(), 0.3);
     let mut distinct = std::collections::BTreeSet::new();
     run(&mut d, 1e-4, 3000, |d| {
@@ -159,31 +180,49 @@ fn backlash_separates_joint_from_motor() {
         slack < -0.4 * gap,
         "after reversal the joint rests on the other flank: {slack}"
     );
-    let q = get(&mut d, vr::ENCODER_QUANTUM.vr());
+    // The encoder on the motor cannot see the play: the motor settles within a count of its
+    // setpoint, the joint stays about half the play away (less what the motor came back within
+    // the gap after overshooting).
+    let q = get(&mut d, vr::JOINT_QUANTUM.vr());
+    let motor_error = (get(&mut d, vr::MOTOR_POSITION.vr()) - 0.2).abs();
     let joint_error = (get(&mut d, vr::POSITION.vr()) - 0.2).abs();
+    assert!(motor_error <= q, "{motor_error}");
     assert!(
-        joint_error > gap / 2.0 - q,
-        "the encoder on the motor cannot see the play: {joint_error}"
+        joint_error > 0.45 * gap && joint_error <= gap / 2.0 + q,
+        "joint error {joint_error}, motor error {motor_error}"
     );
 }
 
 #[test]
 fn linear_axis_uses_metres_per_count() {
-    let mut d = drive(
-        &[
-            (vr::INERTIA.vr(), 2.0),
-            (vr::EFFORT_LIMIT.vr(), 500.0),
-            (vr::COULOMB_FRICTION.vr(), 5.0),
-            (vr::VISCOUS_FRICTION.vr(), 20.0),
-        ],
-        &[(vr::AXIS_KIND.vr(), 1)],
+    let linear: Vec<(u32, f64)> = prrr::models::drive::LINEAR_AXIS
+        .iter()
+        .map(|&(name, x)| {
+            let v = prrr::models::drive::VARIABLES
+                .iter()
+                .find(|v| v.name == name);
+            (v.expect(name).vr, x)
+        })
+        .collect();
+    let mut d = drive(&linear, &[(vr::AXIS_KIND.vr(), 1)]);
+    // A 10 mm lead: 2 pi / 0.01 motor rad per metre, 2^17 counts per motor turn.
+    let q = get(&mut d, vr::JOINT_QUANTUM.vr());
+    assert!((q - 0.01 / 131_072.0).abs() < 1e-22, "{q}");
+    let mut legacy = drive(
+        &linear,
+        &[(vr::AXIS_KIND.vr(), 1), (vr::ENCODER_COUNTS.vr(), 0)],
     );
-    assert_eq!(get(&mut d, vr::ENCODER_QUANTUM.vr()), 1e-5);
+    assert_eq!(
+        get(&mut legacy, vr::JOINT_QUANTUM.vr()),
+        1e-5,
+        "counts_per_metre"
+    );
     set(&mut d, vr::POSITION_REF.vr(), 0.05);
     run(&mut d, 1e-3, 1000, |_| {});
     assert!(
-        (get(&mut d, vr::POSITION.vr()) - 0.05).abs() < 1e-5,
-        "within 10 um"
+        (get(&mut d, vr::POSITION.vr()) - 0.05).abs() <= 2.0 * q,
+        "within two counts: {}",
+        get(&mut d, vr::POSITION.vr()) - 0.05
     );
 }
 
@@ -214,7 +253,7 @@ fn a_modulo_axis_follows_a_wrapping_angle_the_short_way() {
             travel,
         )
     };
-    let q = TAU / 3600.0;
+    let q = TAU / (50.0 * 131_072.0);
     let (position, following_error, travel) = settle(TAU);
     assert!(
         (position - (wrapped + TAU)).abs() <= 2.0 * q,
@@ -251,8 +290,8 @@ fn results_do_not_depend_on_the_communication_step() {
             .collect()
     };
     let regular = simulate(&[1e-3; 600]);
-    // Irregular steps, multiples of the 0.1 ms internal step, some landing on whole milliseconds.
-    let pattern = [0.3e-3, 1.7e-3, 1e-3, 2.5e-3, 0.5e-3, 2e-3];
+    // Irregular steps, multiples of the 0.25 ms sample time, some landing on whole milliseconds.
+    let pattern = [0.25e-3, 1.75e-3, 1e-3, 2.5e-3, 0.5e-3, 2e-3];
     let irregular_steps: Vec<f64> = (0..240).map(|i| pattern[i % pattern.len()]).collect();
     let irregular = simulate(&irregular_steps);
     let mut compared = 0;
@@ -285,7 +324,8 @@ fn unstable_parameter_combinations_are_refused_at_initialization() {
     d.setup_experiment(0.0, None);
     d.enter_initialization();
     assert_eq!(
-        d.set_f64("test", &[vr::INTERNAL_STEP.vr()], &[5e-3]),
+        // 5 ms * 500 rad/s = 2.5 > 0.5: the velocity loop is not resolved by the sample time.
+        d.set_f64("test", &[vr::SAMPLE_TIME.vr()], &[5e-3]),
         Status::Ok
     );
     assert_eq!(d.exit_initialization(), Status::Error);
@@ -302,7 +342,7 @@ fn a_tunable_gain_changed_between_steps_takes_effect_and_is_checked() {
         set(d, vr::POSITION_REF.vr(), 0.2);
         run(d, 1e-3, 20, |_| {});
     }
-    set(&mut tuned, vr::POSITION_GAIN.vr(), 60.0);
+    set(&mut tuned, vr::POSITION_GAIN.vr(), 250.0);
     run(&mut reference, 1e-3, 1, |_| {});
     run(&mut tuned, 1e-3, 1, |_| {});
     let (slow, fast) = (
@@ -311,7 +351,7 @@ fn a_tunable_gain_changed_between_steps_takes_effect_and_is_checked() {
     );
     assert!(fast > slow, "doubled k_p accelerates: {fast} vs {slow}");
 
-    // 1e-4 s internal step * 2000 /s = 0.2 > 0.1.
+    // 2.5e-4 s sample time * 2000 /s = 0.5 > 0.1.
     set(&mut tuned, vr::POSITION_GAIN.vr(), 2000.0);
     let t = tuned.values().time();
     assert_eq!(tuned.do_step("test", t, 1e-3), Status::Error);

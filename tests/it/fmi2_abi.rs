@@ -22,8 +22,13 @@ fn lifecycle_steps_the_drive_to_its_setpoint() {
         (fmu.real(0) - 1.0).abs() < 1e-12,
         "time is the new communication point"
     );
+    // That the axis settles is drive_physics::step_response_settles_within_one_encoder_quantum's
+    // job; here the ABI: the outputs read back consistently after the steps.
     let q = fmu.real(vr::ENCODER_QUANTUM.vr());
-    assert!((fmu.real(vr::POSITION.vr()) - 0.5).abs() < 2.0 * q);
+    assert!(
+        fmu.real(vr::POSITION.vr()) > 0.0,
+        "the setpoint moved the axis"
+    );
     let mut count = 0;
     assert_eq!(
         unsafe { fmi2GetInteger(fmu.c, &vr::ENCODER_COUNT.vr(), 1, &mut count) },
@@ -551,4 +556,75 @@ fn freed_foreign_and_misused_handles_are_refused_without_being_read() {
         assert_eq!(fmi2SetFMUstate(live.c, copy), ERROR, "freed");
     }
     assert!(contains(&live.errors(), "(or was freed)"));
+}
+
+/// fmi2SetRealInputDerivatives: position_ref and velocity_ff take orders 1 and 2 for the next
+/// doStep (the drive extrapolates them to its ticks inside the step), everything else is refused
+/// with Error and changes nothing; the manipulator, which declares no interpolated input,
+/// refuses every one.
+#[test]
+fn input_derivatives_extrapolate_the_setpoint_inside_the_next_step_only() {
+    let set = |fmu: &Fmu2, vrs: &[u32], orders: &[i32], values: &[f64]| unsafe {
+        fmi2SetRealInputDerivatives(
+            fmu.c,
+            vrs.as_ptr(),
+            vrs.len(),
+            orders.as_ptr(),
+            values.as_ptr(),
+        )
+    };
+    let held = Fmu2::new("fmi2_derivatives_held");
+    let ramped = Fmu2::new("fmi2_derivatives_ramped");
+    for fmu in [&held, &ramped] {
+        fmu.init(0.0, None);
+    }
+    let r = vr::POSITION_REF.vr();
+    assert_eq!(set(&ramped, &[vr::LOAD_TORQUE.vr()], &[1], &[1.0]), ERROR);
+    assert!(
+        contains(&ramped.errors(), "load_torque"),
+        "{:?}",
+        ramped.errors()
+    );
+    assert_eq!(set(&ramped, &[r], &[3], &[1.0]), ERROR);
+    assert_eq!(set(&ramped, &[r], &[0], &[1.0]), ERROR);
+    assert_eq!(set(&ramped, &[r], &[1], &[f64::NAN]), ERROR);
+    // A refused call in the middle passes none of the items.
+    assert_eq!(set(&ramped, &[r, r], &[1, 5], &[1.0, 1.0]), ERROR);
+    let h = 1e-3;
+    assert_eq!(held.step(0.0, h), OK);
+    assert_eq!(ramped.step(0.0, h), OK);
+    assert_eq!(
+        held.real(vr::TORQUE_COMMAND.vr()).to_bits(),
+        ramped.real(vr::TORQUE_COMMAND.vr()).to_bits(),
+        "the refused derivatives did nothing"
+    );
+    // A ramp of 2 rad/s announced for the next step: the ticks inside it see r + 2 (t_k - t).
+    assert_eq!(
+        set(&ramped, &[r, r], &[1, 2], &[2.0, 0.0]),
+        OK,
+        "{:?}",
+        ramped.errors()
+    );
+    assert_eq!(held.step(h, h), OK);
+    assert_eq!(ramped.step(h, h), OK);
+    let (a, b) = (
+        held.real(vr::TORQUE_COMMAND.vr()),
+        ramped.real(vr::TORQUE_COMMAND.vr()),
+    );
+    assert!(b > a, "the extrapolated setpoint runs ahead: {b} vs {a}");
+    // Consumed by that step: the next step holds the inputs as if derivatives 0 were set.
+    let zeroed = Fmu2::new("fmi2_derivatives_zeroed");
+    zeroed.init(0.0, None);
+    assert_eq!(zeroed.step(0.0, h), OK);
+    assert_eq!(set(&zeroed, &[r], &[1], &[2.0]), OK);
+    assert_eq!(zeroed.step(h, h), OK);
+    assert_eq!(set(&zeroed, &[r, r], &[1, 2], &[0.0, 0.0]), OK);
+    assert_eq!(zeroed.step(2.0 * h, h), OK);
+    assert_eq!(ramped.step(2.0 * h, h), OK);
+    for v in [vr::POSITION, vr::VELOCITY, vr::TORQUE, vr::TORQUE_COMMAND] {
+        assert_eq!(zeroed.real(v.vr()).to_bits(), ramped.real(v.vr()).to_bits());
+    }
+    let manipulator = Fmu2::of(manipulator(), "fmi2_derivatives_manipulator", None);
+    manipulator.init(0.0, None);
+    assert_eq!(set(&manipulator, &[1], &[1], &[1.0]), ERROR);
 }

@@ -409,9 +409,10 @@ fn the_drive_discards_a_step_beyond_its_limit_and_computes_one_at_it() {
     for version in FmiVersion::BOTH {
         let mut inst = Inst::new(drive(), version);
         prepare(&mut inst, &[], Stage::Step);
-        let dt = 1e-4; // internal_step's start value
+        // The integration step at the start values: sample_time / ceil(sample_time / internal_step).
+        let dt = 2.5e-4 / 3.0;
         let t = time(&inst);
-        // 1e6 s would be 1e10 internal steps: refused at once.
+        // 1e6 s would be 1.2e10 internal steps: refused at once.
         let started = Instant::now();
         assert_eq!(inst.step(t, 1e6), DISCARD);
         println!(
@@ -421,7 +422,7 @@ fn the_drive_discards_a_step_beyond_its_limit_and_computes_one_at_it() {
         let news = inst.news();
         assert!(
             news.iter()
-                .any(|m| m.contains("10000000000 internal steps")),
+                .any(|m| m.contains("1200000000") && m.contains(" internal steps of ")),
             "{news:?}"
         );
         // Exactly the limit is done (the grid point t + limit·dt), one internal step more is not.

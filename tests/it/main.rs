@@ -21,6 +21,7 @@ mod cli_kinematics;
 mod descriptions;
 mod drive_fmu;
 mod drive_physics;
+mod drive_sizing;
 mod dynamics;
 mod fmi2_abi;
 mod fmi3_abi;

@@ -236,6 +236,10 @@ class Slave:
     def deserialize(self, data: bytes):
         return (self.raw.deserializeFMUState if self.fmu.fmi3 else self.raw.deSerializeFMUstate)(data)
 
+    def set_input_derivatives(self, names: list[str], orders: list[int], values: list[float]):
+        """fmi2SetRealInputDerivatives (FMI 2 only: FMI 3 has no input derivatives)."""
+        self.raw.setRealInputDerivatives([self.fmu.vr(n) for n in names], orders, values)
+
     def derivative(self, unknowns: list[str], knowns: list[str], seed: list[float]) -> list[float]:
         u = [self.fmu.vr(n) for n in unknowns]
         k = [self.fmu.vr(n) for n in knowns]

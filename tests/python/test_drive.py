@@ -27,14 +27,13 @@ def test_default_experiment_runs_to_its_stop_time_and_stays_at_rest(extracted, n
 
 
 @pytest.mark.parametrize("name", DRIVE)
-def test_a_setpoint_step_settles_within_one_encoder_quantum(name):
+def test_the_outputs_agree_with_each_other_along_a_step(name):
+    # (That the step settles is tests/it/drive_physics.rs step_response_settles_within_one_encoder_quantum's.)
     target = 0.5
     result = simulate(name, start_values={"position_ref": target})
-    quantum = 2 * math.pi / 3600  # counts_per_rev start value
-    final = result[-1]
-    assert abs(final["position_meas"] - target) <= quantum
-    assert abs(final["position"] - target) <= 2 * quantum  # the true joint is hidden within a count
-    # The outputs agree with each other at every point: encoder and following error definitions.
+    quantum = 2 * math.pi / (50 * 2**17)  # gear_ratio and encoder_counts start values
+    assert result[-1]["position"] != 0.0
+    # Encoder and following error definitions at every point.
     np.testing.assert_allclose(result["position_meas"], result["encoder_count"] * quantum, rtol=1e-12)
     np.testing.assert_allclose(result["following_error"], target - result["position_meas"], atol=1e-15)
     assert np.all(result["position"] == result["motor_position"])  # backlash 0 by default

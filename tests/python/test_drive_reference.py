@@ -1,18 +1,14 @@
-"""The drive FMUs against a numpy copy of the discrete equations their documentation states,
-with random parameters, one internal step per doStep, every output compared at every step.
+"""The drive FMUs against independent references written from docs/drives.md:
 
-Per internal step dt (inputs r, v_ff held over the doStep):
-  measured  = count q                                 (encoder, q = 2 pi / counts_per_rev)
-  w_cmd     = k_p wrap(r - measured) + v_ff           (position P, wrap into (-m/2, m/2])
-  e_w       = w_cmd - w;  u = J w_v (e_w + I / T_i)    (velocity PI, K_v = J w_v)
-  saturated = |u| > tau_max;  tau = clamp(u, +-tau_max)
-  I        += e_w dt unless saturated and e_w u >= 0   (conditional integration)
-  w        += dt (tau - b w - F_c tanh(w / w_s)) / J   (semi-implicit Euler: w first,
-  theta_m  += dt w                                      then the position with the new w)
-  count     = floor(theta_m / q)
-  joint     = dragged by theta_m once |theta_m - joint| exceeds backlash / 2.
-The reference divides where the FMU multiplies by reciprocals and uses the math module's tanh and floor, so
-it agrees to rounding (1e-12), which the test allows.
+- the numpy copy of the discrete equations (drive_reference.py) with random parameters and
+  inputs (loads, feed-forwards, FMI 2 input derivatives), every output at every step to 1e-12;
+- the closed loop's frequency response at a few frequencies against the z-domain transfer
+  function of the linearised equations (drive_linear.py);
+- a constant load (the integrator removes the error, the torque equals the load), saturation
+  and the speed limit with an aggressive step, and the controller's sample-time ticks with the
+  one-sample computation delay.
+The reference uses the math module's exp, expm1 and floor (tanh from one exp, as the FMU
+documents), so it agrees to rounding (1e-12), which the test allows.
 """
 
 import math
@@ -21,79 +17,50 @@ import numpy as np
 import pytest
 
 from conftest import DRIVE
+from drive_linear import response
+from drive_reference import LINEAR_AXIS, Reference, trapezoid
 
-STEPS = 1500
-
-
-def wrap(error: float, modulo: float) -> float:
-    if modulo > 0.0 and not (-0.5 * modulo < error <= 0.5 * modulo):
-        return error - modulo * math.ceil(error / modulo - 0.5)
-    return error
-
-
-class Reference:
-    def __init__(self, p: dict):
-        self.p = p
-        self.q = 2.0 * math.pi / p["counts_per_rev"]
-        self.theta = self.joint = p["initial_position"]
-        self.w = self.integral = self.tau = 0.0
-        self.saturated = False
-        self.count = math.floor(self.theta / self.q)
-
-    def step(self, r: float, vff: float):
-        p, dt = self.p, self.p["internal_step"]
-        measured = self.count * self.q
-        w_cmd = p["position_gain"] * wrap(r - measured, p["position_modulo"]) + vff
-        e_w = w_cmd - self.w
-        u = p["inertia"] * p["velocity_bandwidth"] * (e_w + self.integral / p["integral_time"])
-        self.saturated = abs(u) > p["effort_limit"]
-        self.tau = min(max(u, -p["effort_limit"]), p["effort_limit"])
-        if not self.saturated or e_w * u < 0.0:
-            self.integral += e_w * dt
-        friction = p["viscous_friction"] * self.w + p["coulomb_friction"] * math.tanh(self.w / p["coulomb_velocity"])
-        self.w += dt * (self.tau - friction) / p["inertia"]
-        self.theta += dt * self.w
-        self.count = math.floor(self.theta / self.q)
-        half = 0.5 * p["backlash"]
-        if self.theta - self.joint > half:
-            self.joint = self.theta - half
-        elif self.theta - self.joint < -half:
-            self.joint = self.theta + half
-
-    def outputs(self, r: float) -> dict:
-        measured = self.count * self.q
-        return {
-            "position": self.joint,
-            "motor_position": self.theta,
-            "velocity": self.w,
-            "torque": self.tau,
-            "position_meas": measured,
-            "following_error": wrap(r - measured, self.p["position_modulo"]),
-        }
+STEPS = 600
+H = 1e-3
 
 
 def random_parameters(rng) -> dict:
-    """Parameters inside the FMU's stability checks (dt k_v / J <= 0.5, dt k_p <= 0.1, friction
+    """Parameters inside the FMU's stability checks (T_s w_v <= 0.5, T_s k_p <= 0.1, friction
     slope <= 0.5), otherwise random over a decade or more each."""
-    dt = float(rng.choice([1e-4, 2e-4, 5e-4]))
-    inertia = float(10 ** rng.uniform(-4, -1))
+    ts = float(rng.choice([1e-4, 2.5e-4, 5e-4]))
+    dt = float(ts / rng.choice([1, 2, 3, 5]))
+    gear = float(10 ** rng.uniform(0, 2))
+    rotor = float(10 ** rng.uniform(-6.5, -4.5))
+    inertia = float(10 ** rng.uniform(-3, -1))
+    j = inertia + gear * gear * rotor
     p = {
         "axis_kind": 0,
         "inertia": inertia,
-        "viscous_friction": inertia * 10 ** rng.uniform(-1, 1),
-        "coulomb_friction": inertia * 10 ** rng.uniform(-1, 1.5),
+        "gear_ratio": gear,
+        "rotor_inertia": rotor,
+        "encoder_counts": int(rng.choice([0, 1024, 131072, 1048576])),
+        "counts_per_rev": int(rng.choice([1000, 3600])),
+        "viscous_friction": j * 10 ** rng.uniform(-1, 1),
         "coulomb_velocity": 10 ** rng.uniform(-2, -0.5),
         "backlash": rng.choice([0.0, 10 ** rng.uniform(-4, -2)]),
-        "effort_limit": inertia * 10 ** rng.uniform(3, 4.5),
-        "position_gain": rng.uniform(5.0, 0.1 / dt),
-        "velocity_bandwidth": rng.uniform(50.0, 0.5 / dt),
+        "speed_limit": 10 ** rng.uniform(0, 1.5),
+        "position_gain": rng.uniform(5.0, 0.1 / ts),
+        "velocity_bandwidth": rng.uniform(50.0, 0.5 / ts),
         "integral_time": 10 ** rng.uniform(-2.5, -1),
-        "counts_per_rev": int(rng.choice([1000, 3600, 20000])),
-        "internal_step": float(dt),
+        "sample_time": ts,
+        "internal_step": dt,
+        "velocity_filter_time": rng.choice([0.0, 10 ** rng.uniform(-4, -2.5)]),
+        "current_time_constant": rng.choice([0.0, 10 ** rng.uniform(-4.5, -3)]),
         "initial_position": rng.uniform(-1.0, 1.0),
         "position_modulo": rng.choice([0.0, 2 * math.pi]),
     }
-    return {k: v if k in ("axis_kind", "counts_per_rev") else float(v) for k, v in p.items()}
+    # A limit the velocity loop reaches on a step of a few tenths of a radian.
+    p["effort_limit"] = j * p["velocity_bandwidth"] * min(0.2 * p["position_gain"], p["speed_limit"]) * rng.uniform(0.2, 0.6)
+    # Coulomb friction below the limit, and its slope F_c/w_s resolved by the integration step.
+    h = ts / math.ceil(ts / dt * (1.0 - 1e-9))
+    p["coulomb_friction"] = min(p["effort_limit"] * rng.uniform(0.01, 0.2), 0.4 * j / h * p["coulomb_velocity"])
+    ints = ("axis_kind", "encoder_counts", "counts_per_rev")
+    return {k: v if k in ints else float(v) for k, v in p.items()}
 
 
 def close(a: float, b: float) -> bool:
@@ -105,33 +72,156 @@ def close(a: float, b: float) -> bool:
 def test_drive_follows_its_documented_discrete_equations(new_slave, name, seed):
     rng = np.random.default_rng(seed)
     p = random_parameters(rng)
-    # Sanity of the draw: the FMU would refuse parameters outside its checks.
-    dt, kv = p["internal_step"], p["inertia"] * p["velocity_bandwidth"]
-    assert dt * kv / p["inertia"] <= 0.5 and dt * p["position_gain"] <= 0.1
-    assert dt * (p["viscous_friction"] + p["coulomb_friction"] / p["coulomb_velocity"]) / p["inertia"] <= 0.5
     s = new_slave(name)
     s.initialize(**p)
     ref = Reference(p)
-    # A reference that moves (steps, a ramp with feed-forward, a wrap of the angle) and saturates.
-    r, vff = p["initial_position"], 0.0
-    diverged_at = None
+    interpolates = not s.fmu.fmi3
+    r, vff, load, tff, aff = p["initial_position"], 0.0, 0.0, 0.0, 0.0
+    dr, dvff = (0.0, 0.0), (0.0, 0.0)
     saturated_steps = 0
+    j = ref.J
     for k in range(STEPS):
-        if k % 300 == 0:
-            r = wrap(p["initial_position"] + float(rng.uniform(-0.5, 0.5)), p["position_modulo"])
+        if k % 100 == 0:
+            r = ref.p["initial_position"] + float(rng.uniform(-0.5, 0.5))
+            r = r if p["position_modulo"] == 0.0 else (r + math.pi) % (2 * math.pi) - math.pi
             vff = float(rng.choice([0.0, rng.uniform(-2.0, 2.0)]))
-        s.set(position_ref=r, velocity_ff=vff)
-        s.step(dt)
-        ref.step(r, vff)
+            limit = p["effort_limit"]
+            load = float(rng.choice([0.0, limit * rng.uniform(-0.3, 0.3)]))
+            tff = float(rng.choice([0.0, load, limit * rng.uniform(-0.3, 0.3)]))
+            aff = float(rng.choice([0.0, rng.uniform(-20, 20)]))
+        if interpolates and k % 100 >= 50:
+            dr = (float(rng.uniform(-3, 3)), float(rng.uniform(-100, 100)))
+            dvff = (float(rng.uniform(-50, 50)), 0.0)
+            s.set_input_derivatives(["position_ref", "position_ref", "velocity_ff"], [1, 2, 1], [dr[0], dr[1], dvff[0]])
+        else:
+            dr, dvff = (0.0, 0.0), (0.0, 0.0)
+        s.set(position_ref=r, velocity_ff=vff, load_torque=load, torque_ff=tff, acceleration_ff=aff)
+        t = s.time
+        s.step(H)
+        ref.do_step(t, H, r, vff, load, tff, aff, dr, dvff)
         expected = ref.outputs(r)
         got = dict(zip(expected, s.get(*expected)))
         assert s.get1("encoder_count") == ref.count, f"step {k}"
         assert s.get1("saturated") is ref.saturated, f"step {k}"
         saturated_steps += ref.saturated
-        for key, value in expected.items():
-            if not close(got[key], value):
-                diverged_at = (k, key, got[key], value)
-                break
-        assert diverged_at is None, f"{p}: {diverged_at}"
+        diverged = [(key, got[key], v) for key, v in expected.items() if not close(got[key], v)]
+        assert not diverged, f"{p}: step {k}: {diverged}"
     assert ref.count != math.floor(p["initial_position"] / ref.q), "the axis moved"
-    assert 0 < saturated_steps < STEPS / 2, "both the saturated and the linear regime are met"
+    assert 0 < saturated_steps < 0.8 * STEPS, "both the saturated and the linear regime are met"
+
+
+#: Linear regime: no Coulomb friction, an encoder of 2^31 counts per motor turn (quantum
+#: 6e-11 rad against amplitudes of 1e-3 rad), limits out of reach.
+LINEAR = {"coulomb_friction": 0.0, "encoder_counts": 2**31 - 1, "effort_limit": 1e6, "speed_limit": 1e6}
+
+
+@pytest.mark.parametrize("name", DRIVE)
+@pytest.mark.parametrize("frequency", [2.0, 10.0, 30.0, 80.0])
+def test_closed_loop_frequency_response_is_the_transfer_function(new_slave, name, frequency):
+    s = new_slave(name)
+    s.initialize(**LINEAR)
+    ts = 2.5e-4  # sample_time's start value; one communication step per tick
+    amplitude = 1e-3
+    n = int(round(0.6 / ts))
+    k = np.arange(n)
+    r = amplitude * np.sin(2 * math.pi * frequency * ts * k)
+    p = np.empty(n)
+    for i in range(n):
+        s.set(position_ref=float(r[i]))
+        s.step(ts)
+        p[i] = s.get1("motor_position")
+    # p after step i is the state before tick i + 1: p_(i+1) = H(z) r_i. Fit over the last 0.3 s
+    # (the transients have decayed by then: the slowest closed-loop pole is at ~20 Hz).
+    last = k >= n // 2
+    basis = np.column_stack([np.sin(2 * math.pi * frequency * ts * (k + 1)), np.cos(2 * math.pi * frequency * ts * (k + 1))])
+    (a, b), *_ = np.linalg.lstsq(basis[last], p[last], rcond=None)
+    measured = (a + 1j * b) / amplitude
+    expected = response(LINEAR, frequency)[0]
+    assert abs(measured - expected) <= 1e-5 * abs(expected), (frequency, measured, expected, abs(expected))
+
+
+@pytest.mark.parametrize("name", DRIVE)
+def test_a_constant_load_is_carried_without_a_steady_error(new_slave, name):
+    s = new_slave(name)
+    s.initialize(coulomb_friction=0.0)
+    load = 2.0  # N.m, against the 25 N.m limit
+    q = s.get1("joint_quantum")
+    torque, error = [], []
+    for _ in range(600):
+        s.set(load_torque=load)
+        s.step(H)
+        torque.append(s.get1("torque"))
+        error.append(s.get1("following_error"))
+    # The load first pushes the axis back (an error of about load / (K_v k_p)), then the
+    # integrator takes over: the error returns to within a count, the torque equals the load.
+    assert max(error) > 0.2 * load / (0.015 * 500 * 125), "the load was felt"
+    assert all(abs(e) <= q for e in error[-200:]), max(map(abs, error[-200:]))
+    assert np.mean(torque[-200:]) == pytest.approx(load, rel=1e-3)
+
+
+@pytest.mark.parametrize("name", DRIVE)
+def test_an_aggressive_step_saturates_and_respects_the_speed_limit(new_slave, name):
+    s = new_slave(name)
+    s.initialize(speed_limit=8.0, effort_limit=5.0)
+    s.set(position_ref=1.0)
+    saturated, peak, peak_torque = 0, 0.0, 0.0
+    for _ in range(600):
+        s.step(H)
+        saturated += s.get1("saturated")
+        peak = max(peak, abs(s.get1("velocity")))
+        peak_torque = max(peak_torque, abs(s.get1("torque")))
+    assert saturated > 5 and peak_torque <= 5.0
+    # The velocity command is limited; the true velocity overshoots it a little (loop dynamics).
+    assert 7.5 < peak < 8.0 * 1.05
+    q = s.get1("joint_quantum")
+    assert abs(s.get1("position_meas") - 1.0) <= q and abs(s.get1("position") - 1.0) <= 2 * q
+
+
+@pytest.mark.parametrize("name", DRIVE)
+def test_the_controller_ticks_every_sample_and_acts_one_sample_later(new_slave, name):
+    s = new_slave(name)
+    ts = 2.5e-4
+    s.initialize(internal_step=ts / 3, current_time_constant=0.0)
+    s.set(position_ref=0.01)
+    commands, torques = [], []
+    for _ in range(30):
+        s.step(ts / 3)
+        commands.append(s.get1("torque_command"))
+        torques.append(s.get1("torque"))
+    # Tick 0 at t = 0 computes a command; the effort follows it from tick 1 on (t = T_s).
+    assert commands[0] != 0.0 and torques[:3] == [0.0, 0.0, 0.0]
+    assert torques[3] == commands[0]  # no current lag: the effort is the previous command
+    # The command changes only at ticks: constant over each group of three integration steps.
+    for k in range(0, 30, 3):
+        assert commands[k] == commands[k + 1] == commands[k + 2]
+    assert len(set(commands[::3])) == 10
+
+
+@pytest.mark.parametrize("feedforward", [False, True])
+def test_delta_follows_a_switch_within_its_error_band(new_slave, feedforward):
+    """A 50 mm δ switch at 0.1 m/s, 0.5 m/s² (the manipulator's defaults) with the 8 kg of
+    carriage and chain 1 as load, 1 ms communication steps with FMI 2 input derivatives. With
+    the load and the acceleration fed forward the error stays within Δδ = 10 µm throughout
+    (docs/drives.md); without, the Coulomb breakaway and the load push it beyond."""
+    s = new_slave("drive-fmi2.fmu")
+    s.initialize(**LINEAR_AXIS)
+    mass, length, h = 8.0, 0.05, 1e-3
+    total = trapezoid(0.0, length, 0.1, 0.5)[3]
+    errors = []
+    for k in range(int(round((total + 0.1) / h))):
+        r, v, a, _ = trapezoid(k * h, length, 0.1, 0.5)
+        s.set(position_ref=r, velocity_ff=v, load_torque=mass * a)
+        if feedforward:
+            s.set(torque_ff=mass * a, acceleration_ff=a)
+        s.set_input_derivatives(["position_ref", "position_ref", "velocity_ff"], [1, 2, 1], [v, a, a])
+        s.step(h)
+        errors.append(trapezoid((k + 1) * h, length, 0.1, 0.5)[0] - s.get1("position"))
+    peak = max(map(abs, errors))
+    if feedforward:
+        assert peak <= 1e-5, peak
+        # 0.1 s after the move: at rest within a fraction of the band (Coulomb friction holds
+        # the last micrometre against the integrator), and in position.
+        assert abs(errors[-1]) <= 0.3e-5, errors[-1]
+        assert s.get1("in_position")
+    else:
+        assert peak > 1.5e-5, peak

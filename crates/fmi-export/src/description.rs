@@ -194,7 +194,14 @@ fn write_capabilities(w: &mut Writer<Vec<u8>>, info: &ModelInfo, fmi2: bool) -> 
         attrs.extend([
             ("needsExecutionTool", f()),
             ("canHandleVariableCommunicationStepSize", t()),
-            ("canInterpolateInputs", f()),
+            (
+                "canInterpolateInputs",
+                if info.variables.iter().any(|v| v.input_derivative_order > 0) {
+                    t()
+                } else {
+                    f()
+                },
+            ),
             ("maxOutputDerivativeOrder", "0".into()),
             ("canRunAsynchronuously", f()),
             ("canBeInstantiatedOnlyOncePerProcess", f()),

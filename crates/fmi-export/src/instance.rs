@@ -567,6 +567,50 @@ impl Instance {
         )
     }
 
+    /// Hands the model the `orders[k]`-th time derivative `vals[k]` of input `vrs[k]` for the
+    /// next `doStep` (FMI 2 `fmi2SetRealInputDerivatives`). Checks every item first (a Float64
+    /// input declaring that order, a finite value) and passes none if one fails.
+    pub fn set_input_derivatives(
+        &mut self,
+        function: &str,
+        vrs: &[ValueRef],
+        orders: &[i32],
+        vals: &[f64],
+    ) -> Status {
+        let prepared: &'static Prepared = self.prepared;
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(vals) {
+            let Some(v) = prepared.variable(vr) else {
+                return self.fail(
+                    Status::Error,
+                    &format!("{function}: no variable has value reference {vr}"),
+                );
+            };
+            let max = i32::from(v.input_derivative_order);
+            if v.causality != Causality::Input || order < 1 || order > max {
+                return self.fail(
+                    Status::Error,
+                    &format!(
+                        "{function}: `{}` takes input derivatives of order 1..={max} only, \
+                         not {order} (canInterpolateInputs covers the inputs that declare them)",
+                        v.name
+                    ),
+                );
+            }
+            if !x.is_finite() {
+                return self.fail(
+                    Status::Error,
+                    &format!("{function}: derivative {x} of `{}` is not finite", v.name),
+                );
+            }
+        }
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(vals) {
+            if let Err(e) = self.model.set_input_derivative(&self.values, vr, order, x) {
+                return self.model_failure(function, e);
+            }
+        }
+        Status::Ok
+    }
+
     /// One communication step from `t` to `t + h`.
     pub fn do_step(&mut self, function: &str, t: f64, h: f64) -> Status {
         let now = self.values.time();

@@ -60,6 +60,22 @@ pub trait Model: Send {
     /// Restores what `save_state` wrote ([`crate::state::load_versioned`]) into an instance
     /// freshly made by the model's `create`.
     fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), StateError>;
+
+    /// Takes the `order`-th time derivative `value` of the Float64 input `input` for the next
+    /// `step` (FMI 2 `fmi2SetRealInputDerivatives`). The layer has checked that the input
+    /// declares that order ([`Variable::input_derivative_order`]) and that `value` is finite.
+    /// Models without interpolated inputs keep the default refusal.
+    fn set_input_derivative(
+        &mut self,
+        _values: &Values,
+        input: ValueRef,
+        order: i32,
+        _value: f64,
+    ) -> Result<(), ModelError> {
+        Err(ModelError::error(format!(
+            "the model takes no derivative of order {order} of value reference {input}"
+        )))
+    }
 }
 
 /// A model failure reported by `create`, `initialize` or `step`.

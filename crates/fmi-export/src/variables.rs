@@ -104,6 +104,10 @@ pub struct Variable {
     /// For outputs: the inputs this output depends on *directly* (instantaneously). Outputs that are
     /// functions of internal state only have an empty list.
     pub depends_on: &'static [ValueRef],
+    /// For Float64 inputs: the highest order of time derivative the model takes through
+    /// [`Model::set_input_derivative`](crate::Model::set_input_derivative) (FMI 2
+    /// `fmi2SetRealInputDerivatives`); 0 = none. Any non-zero makes `canInterpolateInputs` true.
+    pub input_derivative_order: u8,
 }
 
 impl Variable {
@@ -149,6 +153,7 @@ pub const TIME: Variable = Variable {
     max: None,
     description: "Simulation time",
     depends_on: &[],
+    input_derivative_order: 0,
 };
 
 /// Why a variable table is not a legal FMI interface.
@@ -447,6 +452,7 @@ impl<T: Scalar> Decl<T> {
                 max: None,
                 description,
                 depends_on: &[],
+                input_derivative_order: 0,
             },
             ty: PhantomData,
         }
@@ -467,6 +473,13 @@ impl<T: Scalar> Decl<T> {
     /// Explicit `initial` attribute.
     pub const fn initial(mut self, initial: Initial) -> Self {
         self.var.initial = Some(initial);
+        self
+    }
+
+    /// An input whose time derivatives up to `order` the model takes (see
+    /// [`Variable::input_derivative_order`]).
+    pub const fn interpolated(mut self, order: u8) -> Self {
+        self.var.input_derivative_order = order;
         self
     }
 

@@ -1,25 +1,32 @@
 //! A position-controlled servo axis: the drive behind each actuated joint of the manipulator.
+//! docs/drives.md states the equations, derives the defaults from the robot's loads and gives
+//! the loop figures; this comment is the summary.
 //!
-//! **Plant** — one inertia `J` driven by the actuator effort `τ` against viscous friction `b·ω`
-//! and a smooth Coulomb friction `F_c·tanh(ω/ω_s)` (smooth, so the fixed-step integration never
-//! chatters at ω = 0; `ω_s` is the width of the stick region). An optional backlash (play of width
-//! `backlash`) sits between motor and joint: the joint is dragged along only once the gap closes.
+//! **Plant** (at the joint side of the gear): `J·dω/dt = τ − τ_load − b·ω − F_c·tanh(ω/ω_s)`,
+//! `dp/dt = ω`, with `J = inertia + gear_ratio²·rotor_inertia` and the load `load_torque`
+//! opposing the actuator (the inverse-dynamics effort of the joint). The smooth Coulomb friction
+//! keeps the fixed-step integration from chattering at ω = 0 (`ω_s`: the stick region). The
+//! effort τ follows the controller's command through a first-order current loop
+//! (`current_time_constant`) one sample after it was computed. An optional backlash (play of
+//! width `backlash`) sits between gear output and joint: the joint is dragged along once the gap
+//! closes.
 //!
-//! **Controller** — cascaded, sampled every internal step: position P
-//! (`ω_cmd = k_p·(r − θ_meas) + v_ff`), velocity PI with gain `K_v = J·ω_v` (so one bandwidth
-//! works for any inertia) and integral time `T_i`, effort saturation `±τ_max` and conditional
-//! integration as anti-windup (the integrator holds while saturated and pushing further).
-//! The velocity loop uses the true motor velocity (tachometer or observer assumed).
+//! **Encoder** on the motor, homed at 0: `encoder_counts` per motor turn behind the gear, joint
+//! quantum `q = 2π/(gear_ratio·encoder_counts)` (`joint_quantum`; the linear axis's gear is motor
+//! rad per metre), `count = ⌊p/q⌋`, `position_meas = count·q`. `encoder_counts = 0` selects the
+//! former joint-side encoder of `counts_per_rev` / `counts_per_metre`.
+//!
+//! **Controller** — sampled at ticks `t_0 + k·T_s` (`sample_time`): velocity estimated from
+//! encoder count differences with a first-order filter (no tachometer); position P
+//! (`ω_cmd = k_p·(r − θ_meas) + v_ff`, limited to `speed_limit`), velocity PI with gain
+//! `K_v = J·ω_v` and integral time `T_i`, plus `torque_ff + J·acceleration_ff`, effort saturation
+//! `±τ_max` and conditional integration as anti-windup (the integrator holds while saturated and
+//! pushing further).
 //!
 //! **Modulo axis** — with `position_modulo = m > 0` the position error `r − θ_meas` is taken in
 //! `(−m/2, m/2]` (for the controller and the `following_error` output): a reference reported as
 //! an angle in one turn, which jumps by 2π where it wraps, is followed the short way while the
 //! position and the encoder count on continuously over turns.
-//!
-//! **Encoder** — incremental, on the motor side, homed at position 0: `count = ⌊θ_m/q⌋`,
-//! `θ_meas = count·q` with quantum `q = 2π/counts_per_rev` (rotary) or `1/counts_per_metre`
-//! (linear). This quantisation is the physical source of the paper's joint error Δθ: the joint
-//! settles where the *measured* position matches the reference, anywhere within one quantum.
 //!
 //! **Units** — one model serves rotary joints (`axis_kind = 0`: rad, rad/s, N·m, kg·m²) and the
 //! prismatic axis (`axis_kind = 1`: m, m/s, N, kg). Axis quantities are therefore declared
@@ -27,9 +34,11 @@
 //! prismatic axis and make unit-checking importers (SSP tools) refuse an m → rad connection.
 //! Quantities that are the same for both kinds (s, 1/s) carry their SI unit.
 //!
-//! **Time** — the state advances on a fixed internal grid `t_0 + k·Δt` (`internal_step`),
-//! independent of the communication step. A `doStep` to `t + h` performs every grid step up to
-//! and including `t + h` (tolerance 10⁻⁶ Δt) with the inputs held at their values at `t`; the
+//! **Time** — the state advances on a fixed grid `t_0 + n·h`, `h = T_s/M`,
+//! `M = ⌈T_s/internal_step⌉`, with a tick every M steps, independent of the communication step.
+//! A `doStep` to `t + h_c` performs every grid step up to and including `t + h_c` (tolerance
+//! 10⁻⁶ h) with the inputs held at their values at `t`, except `position_ref` and `velocity_ff`,
+//! which FMI 2 input derivatives (order 1, 2; for that doStep only) extrapolate to each tick. The
 //! outputs are the state at the last grid point. Hence with held inputs, any sequence of
 //! communication steps yields bit-identical outputs at time points on the grid.
 
@@ -63,14 +72,16 @@ prrr_fmi_export::variables! {
         "Commanded position [rad | m]; |position_ref| <= 1e10, beyond any encoder's Int32 count",
     )
     .start(0.0)
-    .range(-AXIS_RANGE, AXIS_RANGE);
+    .range(-AXIS_RANGE, AXIS_RANGE)
+    .interpolated(2);
     VELOCITY_FF: f64 = Decl::float64(
         "velocity_ff",
         Input,
         "Velocity feed-forward [rad/s | m/s]; |velocity_ff| <= 1e10",
     )
     .start(0.0)
-    .range(-AXIS_RANGE, AXIS_RANGE);
+    .range(-AXIS_RANGE, AXIS_RANGE)
+    .interpolated(2);
     @ 10
     POSITION_MEAS: f64 = Decl::float64(
         "position_meas",
@@ -113,8 +124,12 @@ prrr_fmi_export::variables! {
     )
     .start(0)
     .range(0, 1);
-    INERTIA: f64 = Decl::float64("inertia", Parameter, "Moving inertia at the axis [kg.m2 | kg]")
-        .start(0.05)
+    INERTIA: f64 = Decl::float64(
+        "inertia",
+        Parameter,
+        "Inertia at the joint moved by the drive besides the rotor and not in load_torque (gear output side) [kg.m2 | kg]",
+    )
+        .start(0.005)
         .range(1e-9, 1e6);
     VISCOUS_FRICTION: f64 = Decl::float64(
         "viscous_friction",
@@ -149,11 +164,11 @@ prrr_fmi_export::variables! {
         Parameter,
         "Actuator saturation |torque| <= effort_limit [N.m | N]",
     )
-    .start(40.0)
+    .start(25.0)
     .range(1e-9, 1e9);
     POSITION_GAIN: f64 = Decl::float64("position_gain", Parameter, "Position loop gain k_p")
         .tunable()
-        .start(30.0)
+        .start(125.0)
         .range(0.0, 1e4)
         .unit(&units::PER_S);
     VELOCITY_BANDWIDTH: f64 = Decl::float64(
@@ -171,7 +186,7 @@ prrr_fmi_export::variables! {
         "Velocity loop integral time T_i",
     )
     .tunable()
-    .start(0.01)
+    .start(8e-3)
     .range(1e-6, 1e6)
     .unit(&units::S);
     COUNTS_PER_REV: i32 = Decl::int32(
@@ -191,7 +206,7 @@ prrr_fmi_export::variables! {
     INTERNAL_STEP: f64 = Decl::float64(
         "internal_step",
         Parameter,
-        "Fixed internal integration and control step; one doStep performs at most 1000000 internal steps (larger communication steps are discarded: retry smaller)",
+        "Largest integration step: the plant is integrated with ceil(sample_time / internal_step) equal steps per controller sample; one doStep performs at most 1000000 of them (larger communication steps are discarded: retry smaller)",
     )
     .start(1e-4)
     .range(1e-7, 1e-2)
@@ -231,6 +246,13 @@ prrr_fmi_export::variables! {
     )
     .start(0.0)
     .range(-AXIS_RANGE, AXIS_RANGE);
+    ACCELERATION_FF: f64 = Decl::float64(
+        "acceleration_ff",
+        Input,
+        "Acceleration feed-forward: total_inertia * acceleration_ff is added to the controller output before the limit [rad/s2 | m/s2]",
+    )
+    .start(0.0)
+    .range(-AXIS_RANGE, AXIS_RANGE);
     @ 60
     IN_POSITION: bool = Decl::boolean(
         "in_position",
@@ -238,6 +260,16 @@ prrr_fmi_export::variables! {
         "|position_ref - position_meas| <= in_position_window and |velocity| <= position_gain * in_position_window",
     )
     .depends_on(&[vr::POSITION_REF.vr()]);
+    VELOCITY_ESTIMATE: f64 = Decl::float64(
+        "velocity_estimate",
+        Output,
+        "Velocity the controller uses: encoder count differences over sample_time, first-order filtered [rad/s | m/s]",
+    );
+    TORQUE_COMMAND: f64 = Decl::float64(
+        "torque_command",
+        Output,
+        "Effort command of the last tick, limited; the current loop follows it from the next tick on [N.m | N]",
+    );
     @ 70
     IN_POSITION_WINDOW: f64 = Decl::float64(
         "in_position_window",
@@ -246,13 +278,87 @@ prrr_fmi_export::variables! {
     )
     .start(0.0)
     .range(0.0, AXIS_RANGE);
+    GEAR_RATIO: f64 = Decl::float64(
+        "gear_ratio",
+        Parameter,
+        "Motor radians per joint radian (rotary) or per metre (linear: 2*pi / screw lead) [1 | rad/m]",
+    )
+    .start(50.0)
+    .range(1e-3, 1e6);
+    ENCODER_COUNTS: i32 = Decl::int32(
+        "encoder_counts",
+        Parameter,
+        "Motor encoder counts per motor revolution (joint_quantum = 2*pi / (gear_ratio * encoder_counts)); 0 = the former joint-side encoder of counts_per_rev / counts_per_metre",
+    )
+    .start(131_072)
+    .range(0, i32::MAX);
+    ROTOR_INERTIA: f64 = Decl::float64(
+        "rotor_inertia",
+        Parameter,
+        "Motor rotor inertia (with the gear's input side); reflected to the joint as gear_ratio^2 * rotor_inertia",
+    )
+    .start(4e-6)
+    .range(0.0, 1e3)
+    .unit(&units::KG_M2);
+    SAMPLE_TIME: f64 = Decl::float64(
+        "sample_time",
+        Parameter,
+        "Controller sample time: ticks at t0 + k * sample_time; the plant is integrated with ceil(sample_time / internal_step) equal steps per sample",
+    )
+    .start(2.5e-4)
+    .range(1e-6, 1e-2)
+    .unit(&units::S);
+    VELOCITY_FILTER_TIME: f64 = Decl::float64(
+        "velocity_filter_time",
+        Parameter,
+        "Time constant of the first-order filter of the encoder velocity estimate; 0 = unfiltered count differences",
+    )
+    .start(2.5e-4)
+    .range(0.0, 1.0)
+    .unit(&units::S);
+    CURRENT_TIME_CONSTANT: f64 = Decl::float64(
+        "current_time_constant",
+        Parameter,
+        "Time constant of the current (torque) loop, a first-order lag; 0 = ideal",
+    )
+    .start(1e-4)
+    .range(0.0, 1.0)
+    .unit(&units::S);
+    SPEED_LIMIT: f64 = Decl::float64(
+        "speed_limit",
+        Parameter,
+        "Limit of the velocity command |position loop + velocity_ff| [rad/s | m/s]",
+    )
+    .start(10.0)
+    .range(1e-9, AXIS_RANGE);
     @ 90
     JOINT_QUANTUM: f64 = Decl::float64(
         "joint_quantum",
         Calc,
         "Position quantum of the encoder seen at the joint [rad | m]",
     );
+    TOTAL_INERTIA: f64 = Decl::float64(
+        "total_inertia",
+        Calc,
+        "J = inertia + gear_ratio^2 * rotor_inertia, the inertia the plant and the velocity loop gain use [kg.m2 | kg]",
+    );
 }
+
+/// Parameters of the prismatic axis δ derived in docs/drives.md (set `axis_kind` = 1 besides):
+/// a 10 mm-lead ball screw (gear_ratio 2π/0.01 m = 628.3 rad/m) driven by a 100 W servo motor
+/// (rotor 6.6·10⁻⁶ kg·m², 0.95 N·m peak → 597 N, 6000 rpm → 1 m/s); 0.5 kg of screw and
+/// coupling not in the robot's inverse dynamics (the carriage is); friction 20 N·s/m and 5 N
+/// (stick region 2 mm/s). The loop gains are the defaults (J is taken into K_v).
+pub const LINEAR_AXIS: [(&str, f64); 8] = [
+    ("inertia", 0.5),
+    ("gear_ratio", 2.0 * PI / 0.01),
+    ("rotor_inertia", 6.6e-6),
+    ("viscous_friction", 20.0),
+    ("coulomb_friction", 5.0),
+    ("coulomb_velocity", 2e-3),
+    ("effort_limit", 500.0),
+    ("speed_limit", 1.0),
+];
 
 const README: &str = "prrr drive FMU\n\
 \n\
@@ -267,7 +373,7 @@ pub const ENTRY: ModelEntry = ModelEntry {
         name: "drive",
         model_identifier: "prrr_drive",
         model_name: "prrr drive: position-controlled servo axis",
-        description: "Servo axis for a joint of the redundant 3(P)RRR manipulator: inertia with viscous and Coulomb friction, optional backlash, cascaded P/PI controller with saturation, quantising incremental encoder",
+        description: "Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder",
         variables: VARIABLES,
         default_experiment: DefaultExperiment {
             start_time: 0.0,
@@ -278,7 +384,7 @@ pub const ENTRY: ModelEntry = ModelEntry {
             file: "README.txt",
             contents: README,
         }],
-        documentation: "A position-controlled servo axis. Connect a joint setpoint of the manipulator (theta1..3 in rad with axis_kind = 0, or delta in m with axis_kind = 1) to position_ref, its rate (theta1_dot.., delta_dot) to velocity_ff, and position_meas back to the manipulator's measured-joint input. The manipulator reports each theta in (-pi, pi]: give rotary joints position_modulo = 2*pi so that a setpoint crossing the wrap is followed the short way.\n\nThe state advances on a fixed internal grid (internal_step, default 0.1 ms) independent of the communication step: with inputs held, results at grid points do not depend on the communication step sizes. One doStep performs at most 1000000 internal steps (100 s at the default internal_step); a longer communication step returns Discard with a message, before anything changes, so that the master can retry with a smaller step.\n\nAxis quantities carry no unit attribute because one model serves rad (rotary) and m (linear); their descriptions name both. Suggested parameters for the prismatic axis: inertia 2 kg, viscous_friction 20 N.s/m, coulomb_friction 5 N, effort_limit 500 N.",
+        documentation: "A position-controlled servo axis (docs/drives.md of the prrr project derives the equations and defaults). Connect a joint setpoint of the manipulator (theta1..3 in rad with axis_kind = 0, or delta in m with axis_kind = 1) to position_ref, its rate (theta1_dot.., delta_dot) to velocity_ff, the joint's inverse-dynamics effort to load_torque (and to torque_ff to feed it forward), and position_meas back to the manipulator's measured-joint input. The manipulator reports each theta in (-pi, pi]: give rotary joints position_modulo = 2*pi so that a setpoint crossing the wrap is followed the short way.\n\nPlant at the joint: J dw/dt = torque - load_torque - viscous_friction w - coulomb_friction tanh(w / coulomb_velocity), J = inertia + gear_ratio^2 rotor_inertia; torque follows the controller's command through a first-order current loop (current_time_constant) one sample later. Encoder on the motor: joint_quantum = 2 pi / (gear_ratio encoder_counts). Controller every sample_time (ticks at t0 + k sample_time): velocity estimated from encoder count differences, first-order filtered (velocity_filter_time); P position loop with velocity_ff, speed_limit, PI velocity loop (gain J velocity_bandwidth, integral_time) with conditional-integration anti-windup, plus torque_ff + J acceleration_ff, limited to effort_limit. The plant is integrated with ceil(sample_time / internal_step) semi-implicit Euler steps per sample. With FMI 2, position_ref and velocity_ff are extrapolated inside a communication step with the derivatives (order 1 and 2) set by fmi2SetRealInputDerivatives, valid for the next doStep only; otherwise they are held. One doStep performs at most 1000000 integration steps; a longer communication step returns Discard with a message, before anything changes, so that the master can retry with a smaller step.\n\nAxis quantities carry no unit attribute because one model serves rad (rotary) and m (linear); their descriptions name both. Suggested parameters for the prismatic axis: axis_kind 1, inertia 0.5 kg, gear_ratio 628.3 rad/m, rotor_inertia 6.6e-6 kg.m2, viscous_friction 20 N.s/m, coulomb_friction 5 N, coulomb_velocity 0.002 m/s, effort_limit 500 N, speed_limit 1 m/s.",
     },
     create,
 };
@@ -290,26 +396,36 @@ fn create(ctx: &ModelContext) -> Result<Box<dyn Model>, ModelError> {
     }))
 }
 
-/// The parameters as the internal step uses them: read and checked at initialization, and again
-/// only when a tunable one changed or a state was restored.
+/// The parameters as the controller and the plant use them: read and checked at initialization,
+/// and again only when a tunable one changed or a state was restored.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Params {
+    /// Total inertia at the joint, J = inertia + gear_ratio² · rotor_inertia.
     inertia: f64,
     viscous: f64,
     coulomb: f64,
     coulomb_velocity: f64,
     backlash: f64,
     limit: f64,
+    speed_limit: f64,
     kp: f64,
     kv: f64,
     ti: f64,
-    dt: f64,
+    /// Controller sample time T_s.
+    ts: f64,
+    /// Integration steps per sample, M = ⌈T_s / internal_step⌉, each of h = T_s / M.
+    substeps: u64,
+    h: f64,
+    /// Velocity filter factor α = 1 − exp(−T_s/T_f) (1 without filter).
+    alpha: f64,
+    /// Current-loop factor β = 1 − exp(−h/T_c) over one integration step (1 without lag).
+    beta: f64,
     quantum: f64,
     modulo: f64,
-    /// 1/inertia, 1/T_i, 1/coulomb_velocity, 1/dt and 1/quantum: the step multiplies.
+    window: f64,
     inv_inertia: f64,
     inv_quantum: f64,
-    inv_dt: f64,
+    inv_ts: f64,
     inv_ti: f64,
     inv_coulomb_velocity: f64,
 }
@@ -325,9 +441,31 @@ fn tunable_key(v: &Values) -> TunableKey {
     ]
 }
 
+/// J = inertia + gear_ratio² · rotor_inertia [kg·m² | kg].
+fn total_inertia(v: &Values) -> f64 {
+    let n = v.get(vr::GEAR_RATIO);
+    v.get(vr::INERTIA) + n * n * v.get(vr::ROTOR_INERTIA)
+}
+
+/// 1 − exp(−step/time_constant), or 1 for a time constant of 0 (no lag).
+fn lag_factor(step: f64, time_constant: f64) -> f64 {
+    if time_constant > 0.0 {
+        -(-step / time_constant).exp_m1()
+    } else {
+        1.0
+    }
+}
+
 impl Params {
     fn read(v: &Values) -> Self {
-        let inertia = v.get(vr::INERTIA);
+        let inertia = total_inertia(v);
+        let ts = v.get(vr::SAMPLE_TIME);
+        // ⌈T_s/Δt⌉ with a tolerance, so that T_s = 3Δt gives 3 however the quotient rounds.
+        let substeps = ((ts / v.get(vr::INTERNAL_STEP)) * (1.0 - 1e-9))
+            .ceil()
+            .max(1.0);
+        let h = ts / substeps;
+        let q = quantum(v);
         Params {
             inertia,
             viscous: v.get(vr::VISCOUS_FRICTION),
@@ -335,43 +473,52 @@ impl Params {
             coulomb_velocity: v.get(vr::COULOMB_VELOCITY),
             backlash: v.get(vr::BACKLASH),
             limit: v.get(vr::EFFORT_LIMIT),
+            speed_limit: v.get(vr::SPEED_LIMIT),
             kp: v.get(vr::POSITION_GAIN),
             kv: inertia * v.get(vr::VELOCITY_BANDWIDTH),
             ti: v.get(vr::INTEGRAL_TIME),
-            dt: v.get(vr::INTERNAL_STEP),
-            quantum: quantum(v),
-            inv_quantum: 1.0 / quantum(v),
+            ts,
+            // At most 1e5 (T_s ≤ 1e-2 s, internal_step ≥ 1e-7 s).
+            substeps: substeps as u64,
+            h,
+            alpha: lag_factor(ts, v.get(vr::VELOCITY_FILTER_TIME)),
+            beta: lag_factor(h, v.get(vr::CURRENT_TIME_CONSTANT)),
+            quantum: q,
+            inv_quantum: 1.0 / q,
             modulo: v.get(vr::POSITION_MODULO),
+            window: in_position_window(v),
             inv_inertia: 1.0 / inertia,
-            inv_dt: 1.0 / v.get(vr::INTERNAL_STEP),
+            inv_ts: 1.0 / ts,
             inv_ti: 1.0 / v.get(vr::INTEGRAL_TIME),
             inv_coulomb_velocity: 1.0 / v.get(vr::COULOMB_VELOCITY),
         }
     }
 
-    /// The explicit fixed-step scheme is stable and chatter-free only if the friction slope and
-    /// the control gains are resolved by the internal step.
+    /// The explicit fixed-step scheme is stable and chatter-free only if the friction slope is
+    /// resolved by the integration step, and the sampled loops only if their gains are resolved
+    /// by the sample time.
     fn check(&self) -> Result<(), ModelError> {
         let friction_slope =
-            self.dt * (self.viscous + self.coulomb / self.coulomb_velocity) / self.inertia;
+            self.h * (self.viscous + self.coulomb / self.coulomb_velocity) / self.inertia;
         if friction_slope > 0.5 {
             return Err(ModelError::error(format!(
-                "internal_step * (viscous_friction + coulomb_friction / coulomb_velocity) / inertia \
-                 = {friction_slope:.3} > 0.5: the friction is too stiff for the internal step; \
-                 decrease internal_step or increase coulomb_velocity"
+                "h * (viscous_friction + coulomb_friction / coulomb_velocity) / J = \
+                 {friction_slope:.3} > 0.5 (h = sample_time / ceil(sample_time / internal_step), \
+                 J = inertia + gear_ratio^2 * rotor_inertia): the friction is too stiff for the \
+                 integration step; decrease internal_step or increase coulomb_velocity"
             )));
         }
-        let loop_gain = self.dt * self.kv / self.inertia;
+        let loop_gain = self.ts * self.kv / self.inertia;
         if loop_gain > 0.5 {
             return Err(ModelError::error(format!(
-                "internal_step * velocity_bandwidth = {loop_gain:.3} > 0.5: the velocity loop is \
-                 not resolved by the internal step; decrease one of them"
+                "sample_time * velocity_bandwidth = {loop_gain:.3} > 0.5: the velocity loop is \
+                 not resolved by the controller's sample time; decrease one of them"
             )));
         }
-        let position_gain = self.dt * self.kp;
+        let position_gain = self.ts * self.kp;
         if position_gain > 0.1 {
             return Err(ModelError::error(format!(
-                "internal_step * position_gain = {position_gain:.3} > 0.1: decrease one of them"
+                "sample_time * position_gain = {position_gain:.3} > 0.1: decrease one of them"
             )));
         }
         if self.modulo != 0.0 && self.modulo < self.quantum {
@@ -379,6 +526,13 @@ impl Params {
                 "position_modulo = {:e} is neither 0 (off) nor at least one encoder quantum \
                  ({:e}): a modulo axis spans at least one count",
                 self.modulo, self.quantum
+            )));
+        }
+        if !(self.quantum.is_finite() && self.quantum > 0.0) {
+            return Err(ModelError::error(format!(
+                "joint_quantum = {:e}: gear_ratio * encoder_counts must give a positive finite \
+                 quantum",
+                self.quantum
             )));
         }
         Ok(())
@@ -463,21 +617,41 @@ fn recount(count: f64, position: f64, q: f64, inv_q: f64) -> f64 {
     }
 }
 
+/// The joint-side quantum of the encoder: 2π/(gear_ratio · encoder_counts) for a motor encoder
+/// of `encoder_counts` per motor revolution (rotary and linear alike, the gear of the linear
+/// axis being motor radians per metre, 2π/lead), or with `encoder_counts = 0` the former
+/// joint-side encoder, 2π/counts_per_rev or 1/counts_per_metre.
 fn quantum(v: &Values) -> f64 {
-    if v.get(vr::AXIS_KIND) == 0 {
-        2.0 * PI / f64::from(v.get(vr::COUNTS_PER_REV))
-    } else {
-        1.0 / f64::from(v.get(vr::COUNTS_PER_METRE))
+    match v.get(vr::ENCODER_COUNTS) {
+        0 if v.get(vr::AXIS_KIND) == 0 => 2.0 * PI / f64::from(v.get(vr::COUNTS_PER_REV)),
+        0 => 1.0 / f64::from(v.get(vr::COUNTS_PER_METRE)),
+        counts => 2.0 * PI / (v.get(vr::GEAR_RATIO) * f64::from(counts)),
     }
 }
 
-/// The inputs over one communication step.
+/// The inputs over one communication step from `t`: position_ref and velocity_ff extrapolated
+/// with the derivatives the importer set (fmi2SetRealInputDerivatives), the others held.
 #[derive(Clone, Copy, Debug)]
 struct Inputs {
+    t: f64,
     r: f64,
     vff: f64,
+    /// (d/dt, d²/dt²) of position_ref and of velocity_ff.
+    dr: [f64; 2],
+    dvff: [f64; 2],
     load: f64,
     tff: f64,
+    aff: f64,
+}
+
+impl Inputs {
+    /// position_ref and velocity_ff at `time`: u + u'·τ + u''·τ²/2, τ = time − t.
+    #[inline]
+    fn setpoint(&self, time: f64) -> (f64, f64) {
+        let tau = time - self.t;
+        let at = |u: f64, d: [f64; 2]| u + tau * (d[0] + 0.5 * tau * d[1]);
+        (at(self.r, self.dr), at(self.vff, self.dvff))
+    }
 }
 
 /// `in_position_window`, or one joint error quantum of the paper (0.1°, 10 µm) when it is 0.
@@ -490,6 +664,13 @@ fn in_position_window(v: &Values) -> f64 {
 }
 
 /// The drive's internal state (everything not in the value store).
+///
+/// Continuous (what a Model Exchange port integrates): `motor_position` p, `velocity` ω (both
+/// at the joint, before the backlash), `effort` τ (the current loop's output). Discrete (changed
+/// at the controller's ticks only): `integral`, `velocity_estimate`, `tick_count`,
+/// `effort_ref` (the command the current loop follows now) and `effort_cmd` (the command the
+/// last tick computed, applied at the next: one sample of computation delay). The joint
+/// position is the backlash's hysteresis state, dragged along by p.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Drive {
     motor_position: f64,
@@ -497,12 +678,20 @@ pub struct Drive {
     joint_position: f64,
     integral: f64,
     effort: f64,
+    effort_ref: f64,
+    effort_cmd: f64,
+    velocity_estimate: f64,
+    /// The encoder count read at the last tick.
+    tick_count: f64,
     saturated: bool,
-    /// Internal steps done since the start time (the grid index).
+    /// Integration steps done since the start time (the grid index; a tick every
+    /// `Params::substeps`).
     steps: u64,
+    /// The input derivatives for the next doStep: d/dt and d²/dt² of position_ref, then of
+    /// velocity_ff (consumed by that doStep).
+    input_derivatives: [f64; 4],
     /// The encoder count at `motor_position` ([`count_of`]), kept with it while `params` is
-    /// known: stepped along the motion by [`recount`], read by the next internal step and the
-    /// outputs.
+    /// known: stepped along the motion by [`recount`], read by the ticks and the outputs.
     count: f64,
     start_time: f64,
     readme_found: bool,
@@ -512,18 +701,24 @@ pub struct Drive {
 }
 
 /// Version of the drive's state bytes.
-const STATE_VERSION: u8 = 1;
+const STATE_VERSION: u8 = 2;
 
-// The state: what the internal step integrates and the grid index. The encoder count and the
-// checked parameters are recomputed from the restored values on the next step.
+// The state: what the integration and the ticks update, the grid index and the pending input
+// derivatives. The encoder count and the checked parameters are recomputed from the restored
+// values on the next step.
 prrr_fmi_export::persistent!(Drive {
     motor_position,
     velocity,
     joint_position,
     integral,
     effort,
+    effort_ref,
+    effort_cmd,
+    velocity_estimate,
+    tick_count,
     saturated,
     steps,
+    input_derivatives,
     start_time,
     ..
 });
@@ -531,6 +726,15 @@ prrr_fmi_export::persistent!(Drive {
 /// Whether an encoder count fits the Int32 output `encoder_count` (false for NaN).
 fn in_count_range(count: f64) -> bool {
     (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&count)
+}
+
+/// The plant's acceleration at the joint, dω/dt = (τ − τ_load − b·ω − F_c·tanh(ω/ω_s)) / J:
+/// the right-hand side of the velocity state (the position's is ω, the current loop's
+/// (τ_ref − τ)/T_c).
+#[inline]
+fn acceleration(p: &Params, velocity: f64, effort: f64, load: f64) -> f64 {
+    let friction = p.viscous * velocity + p.coulomb * tanh(velocity * p.inv_coulomb_velocity);
+    (effort - load - friction) * p.inv_inertia
 }
 
 impl Drive {
@@ -547,11 +751,13 @@ impl Drive {
             ("position", self.joint_position),
             ("velocity loop integral", self.integral),
             ("torque", self.effort),
+            ("torque command", self.effort_cmd),
+            ("velocity estimate", self.velocity_estimate),
         ];
         if let Some((name, x)) = state.into_iter().find(|(_, x)| !x.is_finite()) {
             return Err(ModelError::error(format!(
                 "the drive's {name} became {x}: the simulation diverged for these inputs and \
-                 parameters (inertia, friction, gains, effort_limit, internal_step)"
+                 parameters (inertia, friction, gains, effort_limit, sample_time, internal_step)"
             )));
         }
         if !in_count_range(self.count) {
@@ -563,25 +769,37 @@ impl Drive {
         Ok(())
     }
 
-    /// One internal step with inputs `r` (position) and `vff` (velocity feed-forward).
+    /// The controller's update at a tick, with setpoint `r`, velocity feed-forward `vff`: the
+    /// encoder read, the velocity estimate, the P/PI cascade and the one-sample delay.
     #[inline]
-    fn internal_step(&mut self, p: &Params, u: &Inputs) {
-        let Inputs { r, vff, load, tff } = *u;
-        let measured = self.count * p.quantum;
-        let velocity_cmd = p.kp * position_error(r - measured, p.modulo) + vff;
-        let velocity_error = velocity_cmd - self.velocity;
-        let demand = p.kv * (velocity_error + self.integral * p.inv_ti) + tff;
+    fn tick(&mut self, p: &Params, r: f64, vff: f64, u: &Inputs) {
+        let count = self.count;
+        // Whole counts since the last tick: exact, whatever the position's magnitude.
+        let raw = (count - self.tick_count) * p.quantum * p.inv_ts;
+        self.tick_count = count;
+        self.velocity_estimate += p.alpha * (raw - self.velocity_estimate);
+        let measured = count * p.quantum;
+        let velocity_cmd = (p.kp * position_error(r - measured, p.modulo) + vff)
+            .clamp(-p.speed_limit, p.speed_limit);
+        let velocity_error = velocity_cmd - self.velocity_estimate;
+        let demand = p.kv * (velocity_error + self.integral * p.inv_ti) + u.tff + p.inertia * u.aff;
         self.saturated = demand.abs() > p.limit;
-        self.effort = demand.clamp(-p.limit, p.limit);
         // Conditional integration: hold the integrator while saturated and pushing further.
         if !self.saturated || velocity_error * demand < 0.0 {
-            self.integral += velocity_error * p.dt;
+            self.integral += velocity_error * p.ts;
         }
-        let friction =
-            p.viscous * self.velocity + p.coulomb * tanh(self.velocity * p.inv_coulomb_velocity);
-        // Semi-implicit (symplectic) Euler: velocity first, then position with the new velocity.
-        self.velocity += p.dt * (self.effort - load - friction) * p.inv_inertia;
-        self.motor_position += p.dt * self.velocity;
+        self.effort_ref = self.effort_cmd;
+        self.effort_cmd = demand.clamp(-p.limit, p.limit);
+    }
+
+    /// One integration step h between ticks: the current loop exactly (its reference is
+    /// constant between ticks), then semi-implicit Euler, the velocity with the new effort
+    /// first, the position with the new velocity; then the encoder and the backlash.
+    #[inline]
+    fn substep(&mut self, p: &Params, load: f64) {
+        self.effort += p.beta * (self.effort_ref - self.effort);
+        self.velocity += p.h * acceleration(p, self.velocity, self.effort, load);
+        self.motor_position += p.h * self.velocity;
         self.count = recount(self.count, self.motor_position, p.quantum, p.inv_quantum);
         let half_gap = 0.5 * p.backlash;
         let slack = self.motor_position - self.joint_position;
@@ -619,6 +837,7 @@ impl Drive {
         let measured = count * q;
         v.set(vr::ENCODER_QUANTUM, q);
         v.set(vr::JOINT_QUANTUM, q);
+        v.set(vr::TOTAL_INERTIA, total_inertia(v));
         let error = position_error(
             v.get(vr::POSITION_REF) - measured,
             v.get(vr::POSITION_MODULO),
@@ -626,20 +845,17 @@ impl Drive {
         let window = in_position_window(v);
         v.set(
             vr::IN_POSITION,
-            error.abs() <= window && self.velocity.abs() <= v.get(vr::POSITION_GAIN) * window,
+            error.abs() <= window
+                && self.velocity_estimate.abs() <= v.get(vr::POSITION_GAIN) * window,
         );
         v.set(vr::POSITION_MEAS, measured);
         v.set(vr::POSITION, self.joint_position);
         v.set(vr::MOTOR_POSITION, self.motor_position);
         v.set(vr::VELOCITY, self.velocity);
+        v.set(vr::VELOCITY_ESTIMATE, self.velocity_estimate);
         v.set(vr::TORQUE, self.effort);
-        v.set(
-            vr::FOLLOWING_ERROR,
-            position_error(
-                v.get(vr::POSITION_REF) - measured,
-                v.get(vr::POSITION_MODULO),
-            ),
-        );
+        v.set(vr::TORQUE_COMMAND, self.effort_cmd);
+        v.set(vr::FOLLOWING_ERROR, error);
         v.set(
             vr::ENCODER_COUNT,
             count.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32,
@@ -647,6 +863,10 @@ impl Drive {
         v.set(vr::SATURATED, self.saturated);
     }
 }
+
+/// Value references of the inputs whose derivatives the drive takes (order 1 and 2): the
+/// setpoint and its velocity feed-forward.
+const INTERPOLATED: [prrr_fmi_export::variables::Var<f64>; 2] = [vr::POSITION_REF, vr::VELOCITY_FF];
 
 impl Model for Drive {
     fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), ModelError> {
@@ -658,14 +878,17 @@ impl Model for Drive {
             joint_position: x0,
             start_time: v.time(),
             readme_found: self.readme_found,
+            // Set during initialization for the first doStep.
+            input_derivatives: self.input_derivatives,
             params: Some((p, tunable_key(v))),
             ..Drive::default()
         };
         self.count = self.encoder_count(p.quantum, p.inv_quantum);
+        self.tick_count = self.count;
         if !in_count_range(self.count) {
             return Err(ModelError::error(format!(
                 "initial_position = {x0:e} is beyond the encoder: its count {:e} does not fit \
-                 encoder_count (Int32); with encoder_quantum = {:e} the axis spans \
+                 encoder_count (Int32); with joint_quantum = {:e} the axis spans \
                  ±{:e}",
                 self.count,
                 p.quantum,
@@ -685,31 +908,67 @@ impl Model for Drive {
 
     fn step(&mut self, v: &mut Values, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
         let p = self.params(v)?;
+        let d = self.input_derivatives;
         let u = Inputs {
+            t,
             r: v.get(vr::POSITION_REF),
             vff: v.get(vr::VELOCITY_FF),
+            dr: [d[0], d[1]],
+            dvff: [d[2], d[3]],
             load: v.get(vr::LOAD_TORQUE),
             tff: v.get(vr::TORQUE_FF),
+            aff: v.get(vr::ACCELERATION_FF),
         };
-        let target = floor((t + h - self.start_time) * p.inv_dt + 1e-6);
+        let target = floor((t + h - self.start_time) / p.h + 1e-6);
         // Saturating: a target beyond u64 (h of 1e300 s) is u64::MAX.
         let target = if target > 0.0 { target as u64 } else { 0 };
         let needed = target.saturating_sub(self.steps);
         if needed > MAX_INTERNAL_STEPS_PER_CALL {
             return Err(ModelError::retry(format!(
-                "a communication step of {h:e} s needs {needed} internal steps of internal_step \
-                 = {:e} s, more than the {MAX_INTERNAL_STEPS_PER_CALL} one doStep performs; \
-                 nothing was computed: retry with a step of at most {:e} s",
-                p.dt,
-                MAX_INTERNAL_STEPS_PER_CALL as f64 * p.dt
+                "a communication step of {h:e} s needs {needed} internal steps of {:e} s \
+                 (sample_time / ceil(sample_time / internal_step)), more than the \
+                 {MAX_INTERNAL_STEPS_PER_CALL} one doStep performs; nothing was computed: retry \
+                 with a step of at most {:e} s",
+                p.h,
+                MAX_INTERNAL_STEPS_PER_CALL as f64 * p.h
             )));
         }
         while self.steps < target {
-            self.internal_step(&p, &u);
+            if self.steps % p.substeps == 0 {
+                // Tick k = steps / M at t_0 + k·T_s, computed from the index (not accumulated).
+                let time = self.start_time + (self.steps / p.substeps) as f64 * p.ts;
+                let (r, vff) = u.setpoint(time);
+                self.tick(&p, r, vff, &u);
+            }
+            self.substep(&p, u.load);
             self.steps += 1;
         }
+        self.input_derivatives = [0.0; 4];
         self.check_state()?;
         self.write_outputs(v);
+        Ok(())
+    }
+
+    fn set_input_derivative(
+        &mut self,
+        _v: &Values,
+        input: ValueRef,
+        order: i32,
+        value: f64,
+    ) -> Result<(), ModelError> {
+        let Some(which) = INTERPOLATED.iter().position(|i| i.vr() == input) else {
+            return Err(ModelError::error(format!(
+                "value reference {input} is not an input the drive interpolates (position_ref, \
+                 velocity_ff)"
+            )));
+        };
+        if !(1..=2).contains(&order) || value.abs() > AXIS_RANGE {
+            return Err(ModelError::error(format!(
+                "derivative of order {order} = {value:e}: the drive takes orders 1 and 2 of at \
+                 most 1e10"
+            )));
+        }
+        self.input_derivatives[2 * which + order as usize - 1] = value;
         Ok(())
     }
 
@@ -719,6 +978,7 @@ impl Model for Drive {
             vr::VELOCITY_FF,
             vr::LOAD_TORQUE,
             vr::TORQUE_FF,
+            vr::ACCELERATION_FF,
         ]
         .iter()
         .any(|i| *i == known);
@@ -727,7 +987,9 @@ impl Model for Drive {
             vr::POSITION,
             vr::MOTOR_POSITION,
             vr::VELOCITY,
+            vr::VELOCITY_ESTIMATE,
             vr::TORQUE,
+            vr::TORQUE_COMMAND,
             vr::FOLLOWING_ERROR,
         ]
         .iter()
@@ -752,13 +1014,22 @@ impl Model for Drive {
 
     fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), StateError> {
         let restored: Drive = state::load_versioned("drive", STATE_VERSION, r)?;
+        let d = restored.input_derivatives;
         let fields = [
             restored.motor_position,
             restored.velocity,
             restored.joint_position,
             restored.integral,
             restored.effort,
+            restored.effort_ref,
+            restored.effort_cmd,
+            restored.velocity_estimate,
+            restored.tick_count,
             restored.start_time,
+            d[0],
+            d[1],
+            d[2],
+            d[3],
         ];
         if fields.iter().any(|x| !x.is_finite()) {
             return Err(StateError::Invalid(
@@ -802,14 +1073,16 @@ mod tests {
         steps(&mut d, &mut v, 40, &log);
         let mut w = Writer::default();
         d.save_state(&mut w);
-        // Version 1 of the drive's state: the version, five f64 (motor position, velocity,
-        // joint position, integral, effort), the saturation flag, the step count (u64) and
-        // the start time.
-        assert_eq!(w.bytes.len(), 1 + 5 * 8 + 1 + 8 + 8);
+        // Version 2 of the drive's state: the version, nine f64 (motor position, velocity,
+        // joint position, integral, effort, effort reference, effort command, velocity
+        // estimate, count at the last tick), the saturation flag, the step count (u64), four
+        // input derivatives and the start time.
+        assert_eq!(w.bytes.len(), 1 + 9 * 8 + 1 + 8 + 4 * 8 + 8);
         assert_eq!(w.bytes[0], STATE_VERSION);
         assert_eq!(w.bytes[1..9], d.motor_position.to_bits().to_le_bytes());
-        // 40 ms on the default internal grid of 0.1 ms.
-        assert_eq!(w.bytes[42..50], 400u64.to_le_bytes());
+        // 40 ms at the default sample time of 0.25 ms, three integration steps per sample
+        // (internal_step 0.1 ms).
+        assert_eq!(w.bytes[74..82], 480u64.to_le_bytes());
 
         let mut restored = Drive::default();
         restored.load_state(&mut Reader::new(&w.bytes)).unwrap();

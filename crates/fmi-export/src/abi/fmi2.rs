@@ -91,7 +91,7 @@ macro_rules! __fmi2_table {
             fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status => refuse { NO_ME };
 
             fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status
-                => refuse { [SET] "not supported (canInterpolateInputs = false)" };
+                => call { [SET] (vr: read[nvr], order: read[nvr], value: read[nvr]) |inst, f| inst.set_input_derivatives(f, vr, order, value) };
             fmi2GetRealOutputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status
                 => refuse { [S | T] "not supported (maxOutputDerivativeOrder = 0)" };
             fmi2DoStep(c: fmi2Component, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> fmi2Status
