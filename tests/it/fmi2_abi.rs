@@ -579,25 +579,28 @@ fn input_derivatives_extrapolate_the_setpoint_inside_the_next_step_only() {
         fmu.init(0.0, None);
     }
     let r = vr::POSITION_REF.vr();
-    assert_eq!(set(&ramped, &[vr::LOAD_TORQUE.vr()], &[1], &[1.0]), ERROR);
-    assert!(
-        contains(&ramped.errors(), "load_torque"),
-        "{:?}",
-        ramped.errors()
-    );
-    assert_eq!(set(&ramped, &[r], &[3], &[1.0]), ERROR);
-    assert_eq!(set(&ramped, &[r], &[0], &[1.0]), ERROR);
-    assert_eq!(set(&ramped, &[r], &[1], &[f64::NAN]), ERROR);
-    // A refused call in the middle passes none of the items.
-    assert_eq!(set(&ramped, &[r, r], &[1, 5], &[1.0, 1.0]), ERROR);
+    // Each refusal on an instance of its own (an Error ends the instance's simulation).
+    let refusals: [(&[u32], &[i32], &[f64], &str); 5] = [
+        (
+            &[vr::LOAD_TORQUE.vr()],
+            &[1],
+            &[1.0],
+            "`load_torque` takes input derivatives of order 1..=0",
+        ),
+        (&[r], &[3], &[1.0], "not 3"),
+        (&[r], &[0], &[1.0], "not 0"),
+        (&[r], &[1], &[f64::NAN], "not finite"),
+        (&[r, r], &[1, 5], &[1.0, 1.0], "not 5"),
+    ];
+    for (k, (vrs, orders, values, why)) in refusals.into_iter().enumerate() {
+        let fmu = Fmu2::new(&format!("fmi2_derivatives_refused_{k}"));
+        fmu.init(0.0, None);
+        assert_eq!(set(&fmu, vrs, orders, values), ERROR);
+        assert!(contains(&fmu.errors(), why), "{why}: {:?}", fmu.errors());
+    }
     let h = 1e-3;
     assert_eq!(held.step(0.0, h), OK);
     assert_eq!(ramped.step(0.0, h), OK);
-    assert_eq!(
-        held.real(vr::TORQUE_COMMAND.vr()).to_bits(),
-        ramped.real(vr::TORQUE_COMMAND.vr()).to_bits(),
-        "the refused derivatives did nothing"
-    );
     // A ramp of 2 rad/s announced for the next step: the ticks inside it see r + 2 (t_k - t).
     assert_eq!(
         set(&ramped, &[r, r], &[1, 2], &[2.0, 0.0]),

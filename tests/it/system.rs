@@ -162,13 +162,14 @@ fn the_actual_pose_error_is_the_encoders_error_inside_the_worst_case() {
             0.5
         };
         assert!(share >= expected, "{method}: {share}");
-        // The quantisation is real: the actual error is of the order of the bound, not zero.
+        // The drives' motor encoders (2^17 counts per motor turn behind the gear, a joint quantum
+        // of 1/1800 Δθ and 1/130 Δδ, docs/drives.md) no longer make the error of the order of
+        // the bound by construction: the encoder view stays well inside it, and is not zero.
         let (actual, bound) = (max_abs(&dev_xy), max_abs(&column(&r, "manipulator.err_xy")));
         assert!(
-            actual >= 0.25 * bound && actual <= max_abs(&nl_xy),
+            actual > 0.0 && actual <= 0.25 * bound && actual <= max_abs(&nl_xy),
             "{method}: actual {actual} vs bound {bound}"
         );
-        assert!(mean(&dev_xy) > 0.05 * bound, "{method}");
         worst_actual.insert(method, actual);
     }
     assert!(
@@ -205,13 +206,13 @@ fn gauss_seidel_differs_from_jacobi_by_the_one_step_lead_of_the_reference() {
         );
         assert!(difference > 0.0, "{name}: the couplings must really differ");
     }
-    // Point by point the encoder counts flip at other instants, so compare the mean pose error:
-    // a shift of 1 ms in a 20 s cycle moves it by far less than 2 %.
+    // The mean pose error (now mostly the drives' following error, not their quantisation)
+    // moves by less than the platform moves in one step: 0.1 m/s (the path speed) times 1 ms.
     let (a, b) = (
         mean(&column(&jacobi, "manipulator.dev_xy")),
         mean(&column(&gauss_seidel, "manipulator.dev_xy")),
     );
-    assert!((a - b).abs() <= 0.02 * a, "{a} vs {b}");
+    assert!((a - b).abs() <= 0.1 * 1e-3, "{a} vs {b}");
 }
 
 #[test]
