@@ -356,3 +356,41 @@ fn a_tunable_gain_changed_between_steps_takes_effect_and_is_checked() {
     let t = tuned.values().time();
     assert_eq!(tuned.do_step("test", t, 1e-3), Status::Error);
 }
+
+fn in_position(d: &mut Instance) -> bool {
+    let mut x = [false];
+    assert_eq!(
+        d.get_bool("test", &[vr::IN_POSITION.vr()], &mut x),
+        Status::Ok
+    );
+    x[0]
+}
+
+/// in_position: the error within the window (default one joint-error quantum of the paper,
+/// 0.1° rotary, 10 µm linear) and the estimated velocity below position_gain · window.
+#[test]
+fn in_position_holds_within_the_paper_s_joint_error_once_settled() {
+    let linear = [(vr::AXIS_KIND.vr(), 1)];
+    for (ints, window) in [(&[][..], std::f64::consts::PI / 1800.0), (&linear[..], 1e-5)] {
+        let mut d = drive(&[], ints);
+        assert!(in_position(&mut d), "at rest on the setpoint");
+        set(&mut d, vr::POSITION_REF.vr(), 1.5 * window);
+        assert!(!in_position(&mut d), "1.5 windows away");
+        let mut seen_moving_inside = false;
+        run(&mut d, 1e-3, 300, |d| {
+            let error = get(d, vr::FOLLOWING_ERROR.vr()).abs();
+            let speed = get(d, vr::VELOCITY_ESTIMATE.vr()).abs();
+            let inside = error <= window && speed <= 125.0 * window;
+            assert_eq!(in_position(d), inside, "error {error:e}, speed {speed:e}");
+            seen_moving_inside |= error <= window && !inside;
+        });
+        assert!(in_position(&mut d), "settled");
+        assert!(seen_moving_inside, "passing the window too fast is not in position");
+    }
+    // An explicit window replaces the default.
+    let mut d = drive(&[(vr::IN_POSITION_WINDOW.vr(), 1e-3)], &[]);
+    set(&mut d, vr::POSITION_REF.vr(), 1.2e-3);
+    assert!(!in_position(&mut d));
+    set(&mut d, vr::POSITION_REF.vr(), 0.8e-3);
+    assert!(in_position(&mut d), "within 1 mrad at rest");
+}

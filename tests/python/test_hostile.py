@@ -179,9 +179,9 @@ def test_the_drive_discards_a_step_beyond_its_bound_at_once(new_slave, name):
     print(f"{name}: doStep(t, 1e6) -> Discard in {took * 1e3:.3f} ms")
     # Nothing was computed: the instance goes on from the same communication point (a doStep
     # from any other point is refused), and a step of exactly the bound (1e6 internal steps of
-    # 0.1 ms) is computed.
+    # sample_time / 3 = 0.25 ms / 3 at the start values) is computed.
     s.step(H)
-    assert s.attempt(s.step, 100.0) == "OK"
+    assert s.attempt(s.step, 1e6 * (2.5e-4 / 3)) == "OK"
 
 
 def busy(slave, name):

@@ -113,6 +113,9 @@ def test_libcosim_couples_the_manipulator_to_a_drive_like_a_hand_written_master(
         manipulator.step(step)
         drive.step(step)
 
+    # libcosim hands the drive the manipulator's outputs at its integer-nanosecond times, which
+    # differ from fmpy's summed times in the last bit (theta1_dot by ~1e-17); the drive's sampled
+    # loop on a 2^17-count motor encoder carries that to ~1e-9 relative over 1 s: rtol 1e-8.
     np.testing.assert_allclose(run.reals("drive", "position", "velocity", "following_error"),
-                               drive.get("position", "velocity", "following_error"), rtol=1e-12, atol=1e-15)  # fmt: skip
+                               drive.get("position", "velocity", "following_error"), rtol=1e-8, atol=1e-15)  # fmt: skip
     assert abs(drive.get1("position") - manipulator.get1("theta1")) < 0.05  # the axis really follows

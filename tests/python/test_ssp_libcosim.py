@@ -6,15 +6,15 @@ fixed-step algorithm, and writes one CSV row per communication point. Three comp
 
 - Outputs that depend on time or state only (the manipulator's setpoints, bounds and nonlinear
   worst case; each drive's true and measured position) agree to rounding: both masters hand
-  every FMU the same inputs at the same communication points. The only difference is the time
-  value itself (libcosim converts integer nanoseconds, prrr computes k*h), a last-bit effect:
-  rtol 1e-9.
+  every FMU the same inputs at the same communication points, up to the time value itself
+  (libcosim converts integer nanoseconds, prrr computes k*h), a last-bit effect: rtol 1e-9. The
+  drives' fine motor encoders turn such a last-bit difference of their setpoints into an encoder
+  count flipping one tick earlier or later now and then: their state agrees to one count.
 - libcosim reports an FMU's outputs as they were right after its doStep, before the inputs of
   the new communication point are applied; prrr records after that transfer. So libcosim's
   x_act(t_k+1) is forward kinematics of the measured joints of t_k, which is prrr's
-  x_act(t_k) = dev_x + x at t_k. The forward kinematics is Newton from the commanded
-  configuration current when it is read (t_k+1 in libcosim, t_k in prrr: a different start),
-  converged to a step below 1e-13: atol 1e-11 m (rad).
+  x_act(t_k) = dev_x + x at t_k, to the effect of one count per joint (2e-5 m, rad), and not
+  x_act(t_k+1) (the platform moves more than twice that in a step; phi barely moves).
 - The archive is valid against the SSP 1.0 schemas (fmpy ships them) and every connection
   names connectors that exist, with an output at the start and an input at the end.
 
@@ -138,7 +138,11 @@ def test_libcosim_ran_the_whole_cycle(libcosim, ours):
 @pytest.mark.parametrize("name", [f"manipulator.{v}" for v in TIME_FUNCTIONS] + [f"{d}.{v}" for d in DRIVES for v in DRIVE_STATE])
 def test_time_and_state_outputs_agree(libcosim, ours, name):
     k, values = libcosim[name]
-    np.testing.assert_allclose(values, ours[name][k], rtol=1e-9, atol=1e-12, err_msg=name)
+    # The drives' state to one count of their motor encoder (2pi / (50 * 2^17) = 9.6e-7 at the
+    # joint): the manipulator's outputs differ between the masters in the last bit (its time),
+    # and such a difference makes an encoder count flip one tick earlier or later now and then.
+    atol = 1.01 * 2 * np.pi / (50 * 2**17) if name.startswith("drive") else 1e-12
+    np.testing.assert_allclose(values, ours[name][k], rtol=1e-9, atol=atol, err_msg=name)
 
 
 @pytest.mark.parametrize("axis", ["x", "y", "phi"])
@@ -146,6 +150,9 @@ def test_libcosim_reports_the_actual_pose_one_step_late(libcosim, ours, axis):
     k, values = libcosim[f"manipulator.{axis}_act"]
     later = k >= 1
     ours_actual = ours[f"manipulator.dev_{axis}"] + ours[f"manipulator.{axis}"]
-    np.testing.assert_allclose(values[later], ours_actual[k[later] - 1], rtol=0, atol=1e-11)
+    # To the effect of one encoder count per joint (see above) on the pose: 2e-5 m (rad).
+    np.testing.assert_allclose(values[later], ours_actual[k[later] - 1], rtol=0, atol=2e-5)
     # ... and not on time: the joints move between communication points.
-    assert np.abs(values[later] - ours_actual[k[later]]).max() > 1e-7
+    # (phi barely moves along trajectory I: only x and y tell the step apart at this tolerance.)
+    if axis != "phi":
+        assert np.abs(values[later] - ours_actual[k[later]]).max() > 2 * 2e-5
