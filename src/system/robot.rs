@@ -78,17 +78,11 @@ pub const JOINTS: [Joint; 4] = [
     },
 ];
 
-/// Drive parameters of the prismatic axis (a carriage on a ball screw; the drive's documented
-/// suggestion): 2 kg moving mass, 20 N·s/m viscous and 5 N Coulomb friction, 500 N peak force.
-/// Its encoder keeps the default 100 000 counts/m (10 µm, the paper's Δδ). The rotary joints use
-/// the drive's defaults (0.05 kg·m², 3600 counts/rev = 0.1°, the paper's Δθ) as modulo axes
-/// (`position_modulo` = 2π), since the manipulator reports each θ in (−π, π].
-pub const LINEAR_AXIS: [(&str, f64); 4] = [
-    ("inertia", 2.0),
-    ("viscous_friction", 20.0),
-    ("coulomb_friction", 5.0),
-    ("effort_limit", 500.0),
-];
+/// Drive parameters of the prismatic axis: the drive's own derivation (docs/drives.md, a 10 mm
+/// lead ball screw behind a 100 W motor); the rotary joints use the drive's defaults (a 50:1
+/// harmonic drive, 2¹⁷ counts per motor turn) as modulo axes (`position_modulo` = 2π), since the
+/// manipulator reports each θ in (−π, π].
+pub const LINEAR_AXIS: [(&str, f64); 8] = crate::models::drive::LINEAR_AXIS;
 
 /// The drives' internal integration step in this system [s]: two steps per 1 ms communication
 /// step instead of the drive's default ten. It resolves the 500 rad/s velocity loop
@@ -106,21 +100,24 @@ pub enum Scenario {
     /// A backlash of [`BACKLASH_COUNTS`] joint errors (Δθ, Δδ) between motor and joint: the
     /// encoders (motor side) see the joints in position while the joints are not.
     Backlash,
-    /// 3600 counts per joint revolution and 10 µm on δ: one count is the error model's Δθ, Δδ
-    /// (the drives before issue 16).
+    /// A joint-side encoder of 3600 counts per joint revolution and 10 µm on δ
+    /// (`encoder_counts` = 0): one count is the error model's Δθ, Δδ (the drives before issue 16).
     CoarseEncoder,
-    /// Near-ideal drives: no backlash, 2³¹ − 1 counts per revolution (per metre) and a servo
-    /// ten times stiffer than the default ([`IDEAL_SERVO`]) on a 10 µs internal step: the
-    /// physical error tends to zero.
+    /// Near-ideal drives: no backlash, 2²⁴ counts per motor revolution and the default
+    /// loop ten times faster ([`IDEAL_SERVO`]: every time constant / 10, every gain × 10, so
+    /// the same margins): the physical error tends to zero with the communication step.
     Ideal,
 }
 
-/// The `ideal` scenario's servo: position gain 300 1/s, velocity bandwidth 5000 rad/s, integral
-/// time 1 ms (ten times the drive's defaults).
-pub const IDEAL_SERVO: [(&str, f64); 3] = [
-    ("position_gain", 300.0),
+/// The `ideal` scenario's servo: the drive's default loop (docs/drives.md) ten times faster.
+pub const IDEAL_SERVO: [(&str, f64); 7] = [
+    ("position_gain", 1250.0),
     ("velocity_bandwidth", 5000.0),
-    ("integral_time", 1e-3),
+    ("integral_time", 8e-4),
+    ("sample_time", 2.5e-5),
+    ("current_time_constant", 1e-5),
+    ("velocity_filter_time", 2.5e-5),
+    ("speed_limit", 100.0),
 ];
 
 /// Backlash of the `backlash` scenario, in joint errors of the paper (Δθ = 0.1°, Δδ = 10 µm).
@@ -163,18 +160,20 @@ impl Scenario {
                 "backlash",
                 BACKLASH_COUNTS * if linear { DDELTA } else { DTHETA },
             )],
-            Scenario::CoarseEncoder => {
-                vec![int(counts, if linear { 100_000 } else { 3600 })]
-            }
+            Scenario::CoarseEncoder => vec![
+                int("encoder_counts", 0),
+                int(counts, if linear { 100_000 } else { 3600 }),
+            ],
             Scenario::Ideal => {
-                let mut p = vec![int(counts, i64::from(i32::MAX)), real("backlash", 0.0)];
+                let mut p = vec![int("encoder_counts", 1 << 24), real("backlash", 0.0)];
                 p.extend(IDEAL_SERVO.iter().map(|&(name, x)| real(name, x)));
                 p
             }
         }
     }
 
-    /// The drives' internal step of this scenario [s] (`ideal`: 10 µs, ω_v·Δt = 0.05).
+    /// The drives' internal step of this scenario [s] (`ideal`: 10 µs, as the default's 0.1 ms
+    /// against its ten times slower loop).
     pub fn drive_step(self) -> f64 {
         match self {
             Scenario::Ideal => 1e-5,
