@@ -78,5 +78,8 @@ def test_the_encoder_view_is_the_forward_kinematics_of_the_measured_joints(runs,
         dev = fk_error(run, "position_meas", k)
         got = np.array([run[f"manipulator.dev_{a}"][k] for a in ("x", "y", "phi")])
         np.testing.assert_allclose(got, dev, rtol=0, atol=1e-9)
-    # The two views differ: quantisation (and backlash, when set) lies between them.
-    assert np.max(np.abs(run["manipulator.dev_xy"] - run["manipulator.dev_phys_xy"])) > 1e-6
+    # The two views differ by what lies between encoder and joint: here only the quantisation of
+    # the motor encoders (2^17 counts behind a 50:1 gear, ~1e-6 rad at the joint, a few 1e-7 m
+    # at the platform; no backlash by default).
+    difference = np.max(np.abs(run["manipulator.dev_xy"] - run["manipulator.dev_phys_xy"]))
+    assert 1e-8 < difference < 1e-5, difference
