@@ -44,6 +44,7 @@ const TINY: ModelEntry = ModelEntry {
         },
         resources: &[],
         documentation: "A first-order lag for the export layer's tests.",
+        model_exchange: None,
     },
     create: |_: &ModelContext| Ok(Box::new(Lag::default())),
 };

@@ -29,20 +29,33 @@ pub fn set_refusal(v: &Variable, mode: Mode) -> Option<&'static str> {
         {
             None
         }
-        Mode::StepMode if v.causality == C::Input => None,
-        Mode::StepMode if v.variability == Variability::Tunable => None,
-        Mode::StepMode => Some("fixed parameters cannot be set after initialization"),
+        Mode::StepMode | Mode::EventMode if v.causality == C::Input => None,
+        Mode::StepMode | Mode::EventMode if v.variability == Variability::Tunable => None,
+        Mode::StepMode | Mode::EventMode => {
+            Some("fixed parameters cannot be set after initialization")
+        }
+        // FMI 2 §3.2.3, FMI 3 §3.2.3: between events only continuous inputs change.
+        Mode::ContinuousTimeMode
+            if v.causality == C::Input && v.variability == Variability::Continuous =>
+        {
+            None
+        }
+        Mode::ContinuousTimeMode => Some(
+            "only continuous inputs can be set in Continuous-Time Mode (others in Event Mode)",
+        ),
         _ => Some("values cannot be set in this mode"),
     }
 }
 
 /// Every mode an instance can be in.
-pub const MODES: [Mode; 5] = [
+pub const MODES: [Mode; 7] = [
     Mode::Instantiated,
     Mode::InitializationMode,
     Mode::StepMode,
     Mode::Terminated,
     Mode::Fatal,
+    Mode::EventMode,
+    Mode::ContinuousTimeMode,
 ];
 
 /// One value reference's entry.
@@ -52,7 +65,7 @@ pub struct Access {
     pub ty: Option<VarType>,
     /// The modes in which [`set_refusal`] allows a set.
     pub settable_in: ModeMask,
-    /// A set in Step Mode is an event worth logging (a tunable parameter changed).
+    /// A set in Step Mode or Event Mode is an event worth logging (a tunable parameter changed).
     pub logged_in_step_mode: bool,
     /// Inclusive bounds of a set; ±`f64::MAX` where unbounded, so that ±∞ and NaN fail the
     /// range test exactly when [`Access::admits`] must refuse them as not finite.

@@ -1,5 +1,8 @@
-//! `modelDescription.xml` for FMI 2.0 and FMI 3.0 Co-Simulation, written with quick-xml from the
-//! variable table, and the GUID / instantiation token derived from it.
+//! `modelDescription.xml` for FMI 2.0 and FMI 3.0, written with quick-xml from the variable
+//! table, and the GUID / instantiation token derived from it: Co-Simulation, and Model Exchange
+//! beside it (one binary, one description) for models that declare it
+//! ([`ModelInfo::model_exchange`]), with their states' derivatives and event indicators in the
+//! model structure.
 //!
 //! The token is the hex of the first 16 bytes of the SHA-256 of the description rendered with an
 //! empty token: it changes whenever anything in the interface changes, has no braces and is safe as
@@ -11,7 +14,7 @@ use quick_xml::Writer;
 use sha2::{Digest, Sha256};
 
 use super::logger::Category;
-use super::model::ModelInfo;
+use super::model::{ModelExchange, ModelInfo};
 use super::units::Unit;
 use super::variables::{Causality, Initial, Start, VarType, Variability, Variable};
 
@@ -81,9 +84,21 @@ pub fn units_of(vars: &[Variable]) -> Vec<&'static Unit> {
     units
 }
 
-/// Whether a variable is an initial unknown (both versions, Co-Simulation): outputs and locals
-/// with initial approx/calculated, and calculated parameters.
-pub fn is_initial_unknown(v: &Variable) -> bool {
+/// Whether a variable is an initial unknown (both versions, both interfaces): outputs with
+/// initial approx/calculated, calculated parameters, and (Model Exchange) the states'
+/// derivatives and the states with initial approx/calculated (FMI 2 §2.2.8, FMI 3 §2.4.8).
+pub fn is_initial_unknown(v: &Variable, me: Option<&ModelExchange>) -> bool {
+    let approx_or_calculated = matches!(
+        v.initial_or_default(),
+        Some(Initial::Approx | Initial::Calculated)
+    );
+    if let Some(me) = me {
+        if me.continuous_states.iter().any(|s| s.derivative == v.vr)
+            || (me.continuous_states.iter().any(|s| s.state == v.vr) && approx_or_calculated)
+        {
+            return true;
+        }
+    }
     match v.causality {
         Causality::Output => matches!(
             v.initial_or_default(),
@@ -125,8 +140,10 @@ fn write(
         ("version", env!("CARGO_PKG_VERSION").into()),
         ("variableNamingConvention", "flat".into()),
     ];
+    let me = info.model_exchange.as_ref();
     if fmi2 {
-        root.push(("numberOfEventIndicators", "0".into()));
+        let indicators = me.map_or(0, |me| me.event_indicators.len());
+        root.push(("numberOfEventIndicators", indicators.to_string()));
     }
     w.create_element("fmiModelDescription")
         .with_attributes(root.iter().map(|(k, v)| (*k, v.as_str())))
@@ -163,10 +180,11 @@ fn write(
             w.create_element("ModelVariables")
                 .write_inner_content(|w| {
                     for v in vars {
+                        let state = state_attrs(v, vars, me, fmi2);
                         if fmi2 {
-                            write_variable_fmi2(w, v)?;
+                            write_variable_fmi2(w, v, state)?;
                         } else {
-                            write_variable_fmi3(w, v)?;
+                            write_variable_fmi3(w, v, state)?;
                         }
                     }
                     Ok(())
@@ -174,9 +192,9 @@ fn write(
             w.create_element("ModelStructure")
                 .write_inner_content(|w| {
                     if fmi2 {
-                        write_structure_fmi2(w, vars)
+                        write_structure_fmi2(w, vars, me)
                     } else {
-                        write_structure_fmi3(w, vars)
+                        write_structure_fmi3(w, vars, me)
                     }
                 })?;
             Ok(())
@@ -189,6 +207,37 @@ fn write(
 fn write_capabilities(w: &mut Writer<Vec<u8>>, info: &ModelInfo, fmi2: bool) -> io::Result<()> {
     let t = || "true".to_string();
     let f = || "false".to_string();
+    if let Some(me) = &info.model_exchange {
+        let mut attrs: Attrs = vec![
+            ("modelIdentifier", info.model_identifier.into()),
+            ("needsExecutionTool", f()),
+        ];
+        if fmi2 {
+            if !me.needs_completed_integrator_step {
+                attrs.push(("completedIntegratorStepNotNeeded", t()));
+            }
+            attrs.extend([
+                ("canBeInstantiatedOnlyOncePerProcess", f()),
+                ("canNotUseMemoryManagementFunctions", t()),
+                ("canGetAndSetFMUstate", t()),
+                ("canSerializeFMUstate", t()),
+                ("providesDirectionalDerivative", t()),
+            ]);
+        } else {
+            attrs.extend([
+                ("canBeInstantiatedOnlyOncePerProcess", f()),
+                ("canGetAndSetFMUState", t()),
+                ("canSerializeFMUState", t()),
+                ("providesDirectionalDerivatives", t()),
+                ("providesAdjointDerivatives", t()),
+                (
+                    "needsCompletedIntegratorStep",
+                    me.needs_completed_integrator_step.to_string(),
+                ),
+            ]);
+        }
+        element(w, "ModelExchange", &attrs)?;
+    }
     let mut attrs: Attrs = vec![("modelIdentifier", info.model_identifier.into())];
     if fmi2 {
         attrs.extend([
@@ -354,7 +403,38 @@ fn type_attrs(v: &Variable, fmi2: bool) -> Attrs {
     attrs
 }
 
-fn write_variable_fmi2(w: &mut Writer<Vec<u8>>, v: &Variable) -> io::Result<()> {
+/// Model Exchange: `derivative` on a state's derivative (FMI 2 the state's index, FMI 3 its
+/// value reference) and `nominal` on the state.
+fn state_attrs(v: &Variable, vars: &[Variable], me: Option<&ModelExchange>, fmi2: bool) -> Attrs {
+    let mut attrs: Attrs = Vec::new();
+    let Some(me) = me else {
+        return attrs;
+    };
+    for s in me.continuous_states {
+        if s.derivative == v.vr {
+            let of = if fmi2 {
+                index_of(vars, s.state).to_string()
+            } else {
+                s.state.to_string()
+            };
+            attrs.push(("derivative", of));
+        }
+        if s.state == v.vr && s.nominal != 1.0 {
+            attrs.push(("nominal", num(s.nominal)));
+        }
+    }
+    attrs
+}
+
+/// FMI 2's 1-based index of the variable `vr`.
+fn index_of(vars: &[Variable], vr: u32) -> usize {
+    vars.iter()
+        .position(|v| v.vr == vr)
+        .expect("states, derivatives and dependencies were checked against the table")
+        + 1
+}
+
+fn write_variable_fmi2(w: &mut Writer<Vec<u8>>, v: &Variable, state: Attrs) -> io::Result<()> {
     let attrs = common_attrs(v);
     w.create_element("ScalarVariable")
         .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
@@ -364,14 +444,17 @@ fn write_variable_fmi2(w: &mut Writer<Vec<u8>>, v: &Variable) -> io::Result<()> 
                 VarType::Int32 => "Integer",
                 VarType::Boolean => "Boolean",
             };
-            element(w, name, &type_attrs(v, true))
+            let mut attrs = type_attrs(v, true);
+            attrs.extend(state);
+            element(w, name, &attrs)
         })?;
     Ok(())
 }
 
-fn write_variable_fmi3(w: &mut Writer<Vec<u8>>, v: &Variable) -> io::Result<()> {
+fn write_variable_fmi3(w: &mut Writer<Vec<u8>>, v: &Variable, state: Attrs) -> io::Result<()> {
     let mut attrs = common_attrs(v);
     attrs.extend(type_attrs(v, false));
+    attrs.extend(state);
     let name = match v.ty {
         VarType::Float64 => "Float64",
         VarType::Int32 => "Int32",
@@ -384,13 +467,12 @@ fn join<I: IntoIterator<Item = String>>(items: I) -> String {
     items.into_iter().collect::<Vec<_>>().join(" ")
 }
 
-fn write_structure_fmi2(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> io::Result<()> {
-    let index = |vr: u32| {
-        vars.iter()
-            .position(|v| v.vr == vr)
-            .expect("dependencies were checked against the table")
-            + 1
-    };
+fn write_structure_fmi2(
+    w: &mut Writer<Vec<u8>>,
+    vars: &[Variable],
+    me: Option<&ModelExchange>,
+) -> io::Result<()> {
+    let index = |vr: u32| index_of(vars, vr);
     let outputs: Vec<(usize, &Variable)> = vars
         .iter()
         .enumerate()
@@ -409,10 +491,26 @@ fn write_structure_fmi2(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> io::Resul
             Ok(())
         })?;
     }
+    let states = me.map_or(&[][..], |me| me.continuous_states);
+    if !states.is_empty() {
+        w.create_element("Derivatives").write_inner_content(|w| {
+            for s in states {
+                let mut attrs: Attrs = vec![("index", index(s.derivative).to_string())];
+                if let Some(deps) = s.depends_on {
+                    attrs.push((
+                        "dependencies",
+                        join(deps.iter().map(|d| index(*d).to_string())),
+                    ));
+                }
+                element(w, "Unknown", &attrs)?;
+            }
+            Ok(())
+        })?;
+    }
     let initial: Vec<usize> = vars
         .iter()
         .enumerate()
-        .filter(|(_, v)| is_initial_unknown(v))
+        .filter(|(_, v)| is_initial_unknown(v, me))
         .map(|(i, _)| i + 1)
         .collect();
     if !initial.is_empty() {
@@ -427,7 +525,11 @@ fn write_structure_fmi2(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> io::Resul
     Ok(())
 }
 
-fn write_structure_fmi3(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> io::Result<()> {
+fn write_structure_fmi3(
+    w: &mut Writer<Vec<u8>>,
+    vars: &[Variable],
+    me: Option<&ModelExchange>,
+) -> io::Result<()> {
     for v in vars.iter().filter(|v| v.causality == Causality::Output) {
         let deps = join(v.depends_on.iter().map(|d| d.to_string()));
         element(
@@ -436,12 +538,23 @@ fn write_structure_fmi3(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> io::Resul
             &vec![("valueReference", v.vr.to_string()), ("dependencies", deps)],
         )?;
     }
-    for v in vars.iter().filter(|v| is_initial_unknown(v)) {
+    let states = me.map_or(&[][..], |me| me.continuous_states);
+    for s in states {
+        let mut attrs: Attrs = vec![("valueReference", s.derivative.to_string())];
+        if let Some(deps) = s.depends_on {
+            attrs.push(("dependencies", join(deps.iter().map(|d| d.to_string()))));
+        }
+        element(w, "ContinuousStateDerivative", &attrs)?;
+    }
+    for v in vars.iter().filter(|v| is_initial_unknown(v, me)) {
         element(
             w,
             "InitialUnknown",
             &vec![("valueReference", v.vr.to_string())],
         )?;
+    }
+    for vr in me.map_or(&[][..], |me| me.event_indicators) {
+        element(w, "EventIndicator", &vec![("valueReference", vr.to_string())])?;
     }
     Ok(())
 }

@@ -2,6 +2,8 @@
 //! and the FMU-state framing. The tables of [`crate::abi`] translate C types, guard the call order
 //! with their allowed-mode masks and call into this.
 
+mod model_exchange;
+
 use super::abi::handles::Handle;
 use super::access::set_refusal;
 use super::logger::Logger;
@@ -23,6 +25,17 @@ pub enum Mode {
     Terminated = 1 << 3,
     /// After a Fatal error: only `freeInstance` is allowed.
     Fatal = 1 << 4,
+    /// Model Exchange: Event Mode (discrete states updated by event iterations).
+    EventMode = 1 << 5,
+    /// Model Exchange: Continuous-Time Mode (the importer integrates; discrete values hold).
+    ContinuousTimeMode = 1 << 6,
+}
+
+/// The interface an instance was created for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
 }
 
 impl Mode {
@@ -36,6 +49,8 @@ impl Mode {
             Mode::InitializationMode,
             Mode::StepMode,
             Mode::Terminated,
+            Mode::EventMode,
+            Mode::ContinuousTimeMode,
         ]
         .into_iter()
         .find(|m| m.bit() == b)
@@ -48,6 +63,8 @@ impl Mode {
             Mode::StepMode => "Step Mode",
             Mode::Terminated => "Terminated",
             Mode::Fatal => "Fatal (unusable)",
+            Mode::EventMode => "Event Mode",
+            Mode::ContinuousTimeMode => "Continuous-Time Mode",
         }
     }
 }
@@ -112,6 +129,7 @@ pub struct Instance {
     ctx: ModelContext,
     log: Logger,
     mode: Mode,
+    interface: Interface,
     model: Box<dyn Model>,
     values: Values,
     /// Inputs or tunables were set since outputs were last computed.
@@ -123,12 +141,32 @@ pub struct Instance {
 }
 
 impl Instance {
-    /// Creates the model; on failure the reason comes back with the logger to report it.
+    /// Creates the model for Co-Simulation; on failure the reason comes back with the logger
+    /// to report it.
     pub fn new(
         prepared: &'static Prepared,
         ctx: ModelContext,
         log: Logger,
     ) -> Result<Self, (String, Logger)> {
+        Self::with_interface(prepared, ctx, log, Interface::CoSimulation)
+    }
+
+    /// Creates the model for `interface` (Model Exchange only for models that declare it).
+    pub fn with_interface(
+        prepared: &'static Prepared,
+        ctx: ModelContext,
+        log: Logger,
+        interface: Interface,
+    ) -> Result<Self, (String, Logger)> {
+        if interface == Interface::ModelExchange && prepared.info().model_exchange.is_none() {
+            return Err((
+                format!(
+                    "the FMU {} implements Co-Simulation only",
+                    prepared.info().model_identifier
+                ),
+                log,
+            ));
+        }
         let model = match (prepared.entry.create)(&ctx) {
             Ok(m) => m,
             Err(why) => return Err((why.to_string(), log)),
@@ -138,6 +176,7 @@ impl Instance {
             ctx,
             log,
             mode: Mode::Instantiated,
+            interface,
             model,
             values: prepared.start_values.clone(),
             dirty: true,
@@ -163,6 +202,11 @@ impl Instance {
 
     pub fn mode(&self) -> Mode {
         self.mode
+    }
+
+    /// The interface this instance was created for.
+    pub fn interface(&self) -> Interface {
+        self.interface
     }
 
     /// After a panic inside a call: only `freeInstance` is allowed from now on.
@@ -274,7 +318,11 @@ impl Instance {
         if let Err(s) = self.check_finite(function) {
             return s;
         }
-        self.mode = Mode::StepMode;
+        self.mode = match self.interface {
+            Interface::CoSimulation => Mode::StepMode,
+            // FMI 2 §3.2.3 / FMI 3 §3.2.1: initialization ends in Event Mode.
+            Interface::ModelExchange => Mode::EventMode,
+        };
         self.log.event(&format!(
             "initialized at t = {} (stop time {})",
             self.start_time,
@@ -481,7 +529,9 @@ impl Instance {
         }
         for (&vr, &x) in vrs.iter().zip(vals) {
             T::write(&mut self.values, vr, value(x));
-            if mode == Mode::StepMode && prepared.access.get(vr).logged_in_step_mode {
+            if matches!(mode, Mode::StepMode | Mode::EventMode)
+                && prepared.access.get(vr).logged_in_step_mode
+            {
                 let name = self.prepared_variable(vr).name;
                 self.log
                     .event(&format!("tunable parameter `{name}` changed"));
@@ -758,6 +808,20 @@ impl Instance {
             ));
         }
         let mode = Mode::from_byte(r.u8()?).ok_or("invalid mode in FMU state")?;
+        let foreign = match mode {
+            Mode::StepMode => self.interface != Interface::CoSimulation,
+            Mode::EventMode | Mode::ContinuousTimeMode => {
+                self.interface != Interface::ModelExchange
+            }
+            _ => false,
+        };
+        if foreign {
+            return Err(format!(
+                "FMU state was saved in {} by an instance of the other interface (this one is {:?})",
+                mode.name(),
+                self.interface
+            ));
+        }
         let start = r.f64()?;
         let has_stop = r.bool()?;
         let stop = r.f64()?;

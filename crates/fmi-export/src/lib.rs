@@ -1,6 +1,7 @@
 //! The FMI export layer, model-agnostic: a model declares its variables ([`variables!`]) and its
 //! saved state ([`persistent!`]) and implements [`Model`]; this layer turns it into FMI 2.0 and
-//! FMI 3.0 Co-Simulation FMUs.
+//! FMI 3.0 FMUs: Co-Simulation, and Model Exchange beside it for models that declare it
+//! ([`ModelInfo::model_exchange`]).
 //!
 //! | module | job |
 //! | --- | --- |
@@ -37,7 +38,8 @@ pub use abi::{fmi2, fmi3};
 pub use description::FmiVersion;
 pub use logger::Logger;
 pub use model::{
-    DefaultExperiment, Model, ModelContext, ModelEntry, ModelError, ModelInfo, Resource,
+    ContinuousState, DefaultExperiment, EventUpdate, Model, ModelContext, ModelEntry, ModelError,
+    ModelExchange, ModelInfo, Resource,
 };
 pub use registry::Catalog;
 pub use state::StateError;

@@ -60,6 +60,90 @@ pub trait Model: Send {
     /// Restores what `save_state` wrote ([`crate::state::load_versioned`]) into an instance
     /// freshly made by the model's `create`.
     fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), StateError>;
+
+    // ---- Model Exchange (only called on instances of models that declare
+    // [`ModelInfo::model_exchange`]). The continuous states, their derivatives and the event
+    // indicators are variables of the table ([`ModelExchange`]): the layer gets and sets them
+    // in `values` (`setContinuousStates` writes the state variables and marks the outputs
+    // stale, so the next read calls [`Model::evaluate`], which must then compute the
+    // derivative and indicator variables from `values.time()`, the states and the inputs).
+    // The defaults fit a model without discrete behaviour.
+
+    /// An event iteration at `values.time()` (`fmi2NewDiscreteStates` /
+    /// `fmi3UpdateDiscreteStates`, Event Mode): updates the discrete states (the values of
+    /// discrete outputs may change only here), recomputes every output and says when the next
+    /// time event is. Called repeatedly until it returns `discrete_states_need_update = false`.
+    /// The default only evaluates.
+    fn update_discrete_states(
+        &mut self,
+        values: &mut Values,
+        _log: &Logger,
+    ) -> Result<EventUpdate, ModelError> {
+        self.evaluate(values);
+        Ok(EventUpdate::default())
+    }
+
+    /// The importer accepted the integrator step ending at `values.time()` (Continuous-Time
+    /// Mode; outputs are up to date). Returns whether the model wants Event Mode now (a step
+    /// event). The default wants none.
+    fn completed_integrator_step(
+        &mut self,
+        _values: &mut Values,
+        _log: &Logger,
+    ) -> Result<bool, ModelError> {
+        Ok(false)
+    }
+}
+
+/// What an event iteration ([`Model::update_discrete_states`]) reports, as
+/// `fmi2EventInfo` / the out-arguments of `fmi3UpdateDiscreteStates`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EventUpdate {
+    /// Another iteration is needed at the same time (a discrete state changed others).
+    pub discrete_states_need_update: bool,
+    pub terminate_simulation: bool,
+    /// The continuous states were changed by the event (re-initialised).
+    pub values_of_continuous_states_changed: bool,
+    /// The next time event (strictly after the current time), if any; re-announced at every
+    /// iteration.
+    pub next_event_time: Option<f64>,
+}
+
+/// One continuous state of a Model Exchange model: two Float64 variables of the table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuousState {
+    /// The state variable (a local or output, variability continuous).
+    pub state: ValueRef,
+    /// Its time derivative (a local, variability continuous), computed by [`Model::evaluate`].
+    pub derivative: ValueRef,
+    /// Nominal magnitude of the state (for the integrator's error control; written as the
+    /// state variable's `nominal`).
+    pub nominal: f64,
+    /// What the derivative depends on directly (states and inputs); `None`: on everything.
+    pub depends_on: Option<&'static [ValueRef]>,
+}
+
+/// A model's Model Exchange interface ([`ModelInfo::model_exchange`]): its continuous states in
+/// the order of the state vector, and its event indicators (Float64 locals) in the order of the
+/// indicator vector. A model without either still has a Model Exchange interface: every
+/// output is then a function of time, inputs and parameters, discrete ones changing at time
+/// events.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelExchange {
+    pub continuous_states: &'static [ContinuousState],
+    pub event_indicators: &'static [ValueRef],
+    /// The model uses [`Model::completed_integrator_step`] (FMI 3
+    /// `needsCompletedIntegratorStep`, FMI 2 `completedIntegratorStepNotNeeded` negated).
+    pub needs_completed_integrator_step: bool,
+}
+
+impl ModelExchange {
+    /// No states, no indicators: outputs are functions of time, inputs and parameters.
+    pub const STATELESS: ModelExchange = ModelExchange {
+        continuous_states: &[],
+        event_indicators: &[],
+        needs_completed_integrator_step: false,
+    };
 }
 
 /// A model failure reported by `create`, `initialize` or `step`.
@@ -151,6 +235,9 @@ pub struct ModelInfo {
     pub resources: &'static [Resource],
     /// Plain-text paragraphs (separated by blank lines) for `documentation/index.html`.
     pub documentation: &'static str,
+    /// `Some`: the FMUs offer Model Exchange beside Co-Simulation (one binary, both
+    /// interfaces in one description); `None`: Co-Simulation only.
+    pub model_exchange: Option<ModelExchange>,
 }
 
 /// One registered model: its description and a constructor.

@@ -9,9 +9,11 @@ use std::sync::OnceLock;
 
 use super::access::AccessTable;
 use super::description::{render, FmiVersion, Rendered};
-use super::model::{ModelEntry, ModelInfo};
+use super::model::{ModelEntry, ModelExchange, ModelInfo};
 use super::values::Values;
-use super::variables::{check_table, Causality, TableError, ValueRef, VarType, Variable, TIME};
+use super::variables::{
+    check_table, Causality, TableError, ValueRef, VarType, Variability, Variable, TIME,
+};
 
 /// One model, ready to instantiate.
 #[derive(Debug)]
@@ -37,6 +39,9 @@ impl Prepared {
     pub fn new(entry: &'static ModelEntry) -> Result<Self, TableError> {
         let info = &entry.info;
         check_table(info.model_identifier, info.variables)?;
+        if let Some(me) = &info.model_exchange {
+            check_model_exchange(info.model_identifier, info.variables, me)?;
+        }
         let mut variables = vec![TIME];
         variables.extend_from_slice(info.variables);
         let max_vr = variables.iter().map(|v| v.vr).max().unwrap_or(0) as usize;
@@ -125,4 +130,55 @@ impl Catalog {
     pub fn by_name(&'static self, name: &str) -> Option<&'static Prepared> {
         self.models().iter().find(|p| p.info().name == name)
     }
+}
+
+/// Checks a Model Exchange declaration against the table: states, derivatives and event
+/// indicators are distinct continuous Float64 variables the model computes or integrates
+/// (locals or outputs), derivatives and indicators never inputs; derivative dependencies name
+/// states or inputs; nominals are positive and finite.
+pub fn check_model_exchange(
+    model: &'static str,
+    vars: &[Variable],
+    me: &ModelExchange,
+) -> Result<(), TableError> {
+    let fail = |problem: String| Err(TableError { model, problem });
+    let find = |vr: ValueRef| vars.iter().find(|v| v.vr == vr);
+    let mut seen: Vec<ValueRef> = Vec::new();
+    let declared = me
+        .continuous_states
+        .iter()
+        .flat_map(|s| [("state", s.state), ("derivative", s.derivative)])
+        .chain(me.event_indicators.iter().map(|&vr| ("event indicator", vr)));
+    for (role, vr) in declared {
+        let Some(v) = find(vr) else {
+            return fail(format!("Model Exchange {role} vr {vr} is no variable"));
+        };
+        let computed = matches!(v.causality, Causality::Local | Causality::Output);
+        if v.ty != VarType::Float64 || v.variability != Variability::Continuous || !computed {
+            return fail(format!(
+                "Model Exchange {role} `{}` must be a continuous Float64 local or output",
+                v.name
+            ));
+        }
+        if seen.contains(&vr) {
+            return fail(format!("`{}` is declared twice for Model Exchange", v.name));
+        }
+        seen.push(vr);
+    }
+    for s in me.continuous_states {
+        if !(s.nominal > 0.0 && s.nominal.is_finite()) {
+            return fail(format!("state vr {}: nominal {} is not > 0", s.state, s.nominal));
+        }
+        for &d in s.depends_on.unwrap_or(&[]) {
+            let state = me.continuous_states.iter().any(|x| x.state == d);
+            let input = find(d).is_some_and(|v| v.causality == Causality::Input);
+            if !(state || input) {
+                return fail(format!(
+                    "derivative vr {} depends on vr {d}, which is neither a state nor an input",
+                    s.derivative
+                ));
+            }
+        }
+    }
+    Ok(())
 }

@@ -243,6 +243,8 @@ pub const ENTRY: ModelEntry = ModelEntry {
             contents: README,
         }],
         documentation: "A position-controlled servo axis. Connect a joint setpoint of the manipulator (theta1..3 in rad with axis_kind = 0, or delta in m with axis_kind = 1) to position_ref, its rate (theta1_dot.., delta_dot) to velocity_ff, and position_meas back to the manipulator's measured-joint input. The manipulator reports each theta in (-pi, pi]: give rotary joints position_modulo = 2*pi so that a setpoint crossing the wrap is followed the short way.\n\nThe state advances on a fixed internal grid (internal_step, default 0.1 ms) independent of the communication step: with inputs held, results at grid points do not depend on the communication step sizes. One doStep performs at most 1000000 internal steps (100 s at the default internal_step); a longer communication step returns Discard with a message, before anything changes, so that the master can retry with a smaller step.\n\nAxis quantities carry no unit attribute because one model serves rad (rotary) and m (linear); their descriptions name both. Suggested parameters for the prismatic axis: inertia 2 kg, viscous_friction 20 N.s/m, coulomb_friction 5 N, effort_limit 500 N.",
+        // Co-Simulation only until its Model Exchange port (issue 15).
+        model_exchange: None,
     },
     create,
 };

@@ -58,6 +58,7 @@ pub const ENTRY: ModelEntry = ModelEntry {
             contents: README,
         }],
         documentation: "The redundant 3(P)RRR: a 3RRR planar parallel robot whose base joint A1 slides on a prismatic actuator delta that is locked between moves. Before each change of direction delta switches to the value of the switching pattern, optimised per side by the gain gamma (or the dexterity eta) of the homogenised Jacobian; this reduces the worst-case pose error caused by actuator resolution.\n\nTrajectory mode (operating_mode = 0, default) runs the built-in trajectory (default: trajectory I at phi = 0, gain criterion) with nothing connected; outputs are functions of time only and the default experiment covers one cycle. Follow mode (operating_mode = 1) takes the desired pose from x_ref, y_ref, phi_ref and delta from delta_cmd, delta_hold or an FMU-side switch on switch_request.\n\nConnect theta1..3 (rad, reported in (-pi, pi]: rotary drives take them modulo one turn) and delta (m) to drive models (their rates theta1_dot.. delta_dot are velocity feed-forwards), and with use_measured = true the drives' measured positions back to theta1_meas.. delta_meas: x_act, y_act, phi_act and dev_* then show the actual pose error next to the linear bound err_* (and, with compute_nonlinear, the nonlinear worst case nl_err_*).\n\nAll values are SI (m, rad, s); display units mm and deg are declared.",
+        model_exchange: Some(model::MODEL_EXCHANGE),
     },
     create,
 };

@@ -1,10 +1,14 @@
 //! The manipulator as a [`Model`]: trajectory mode and follow mode, outputs from the kinematics.
 
+mod model_exchange;
+
+pub use model_exchange::INTERFACE as MODEL_EXCHANGE;
+
 use nalgebra::{Matrix3x4, Vector3};
 
 use prrr_fmi_export::state::{self, Reader, StateError, Writer};
 use prrr_fmi_export::variables::Var;
-use prrr_fmi_export::{persistent, Logger, Model, ModelError, ValueRef, Values};
+use prrr_fmi_export::{persistent, EventUpdate, Logger, Model, ModelError, ValueRef, Values};
 use prrr_kinematics::{
     forward_kinematics, forward_kinematics_near, linear_bound, nonlinear_worst_case, Evaluation,
     ForwardError, ForwardSolution, Indices, InverseSolution, Jacobian, Point, Pose, PoseEvaluator,
@@ -19,9 +23,10 @@ use super::motion::TrapezoidalMove;
 use super::timeline::{MotionLimits, Timeline};
 use super::variables::{vr, MAX_CORNERS, VARIABLES};
 
-/// Version of the manipulator's state bytes: 4 since they follow the `persistent!`
-/// declarations below (3 wrote the warning flags last).
-const STATE_VERSION: u8 = 4;
+/// Version of the manipulator's state bytes: 5 since they hold Model Exchange's latched
+/// discrete outputs (4 followed the `persistent!` declarations below, 3 wrote the warning
+/// flags last).
+const STATE_VERSION: u8 = 5;
 
 /// A δ switch in progress (follow mode): a trapezoidal move from `from` to `to` starting at `start`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -385,6 +390,8 @@ pub struct Manipulator {
     commanded: Option<CommandKey>,
     /// Pattern and segment optimisations this instance ran (diagnostics; not in the state).
     optimisations: usize,
+    /// Model Exchange: the discrete outputs until the next event ([`model_exchange`]).
+    latched: Option<model_exchange::Latched>,
 }
 
 impl Manipulator {
@@ -533,6 +540,7 @@ impl Manipulator {
             }
         }
         write_actual(&mut self.measured, v, c, pose);
+        self.apply_latch(v);
         self.commanded = Some(command_key(v, t));
     }
 
@@ -798,22 +806,7 @@ impl Model for Manipulator {
         }
         self.update(v, t + h, Some(log));
         if follow {
-            let reference = [v.get(vr::X), v.get(vr::Y), v.get(vr::PHI), v.get(vr::DELTA)];
-            // A step too short to change the time (t + h rounds to t) keeps the last rate.
-            if let Some((t0, r0)) = self.follow.previous_reference.filter(|(t0, _)| t + h > *t0) {
-                let dt = t + h - t0;
-                let rate: [f64; 4] = std::array::from_fn(|k| (reference[k] - r0[k]) / dt);
-                if let Some(k) = rate.iter().position(|r| !r.is_finite()) {
-                    let name = ["x_ref", "y_ref", "phi_ref", "delta"][k];
-                    return Err(ModelError::error(format!(
-                        "{name} moved from {:e} to {:e} within {dt:e} s: its rate overflows \
-                         (theta*_dot, delta_dot)",
-                        r0[k], reference[k]
-                    )));
-                }
-                self.follow.reference_rate = rate;
-            }
-            self.follow.previous_reference = Some((t + h, reference));
+            self.follow.record_reference(v, t + h)?;
         }
         Ok(())
     }
@@ -830,6 +823,22 @@ impl Model for Manipulator {
 
     fn save_state(&self, w: &mut Writer) {
         state::save_versioned(STATE_VERSION, self, w);
+    }
+
+    fn update_discrete_states(
+        &mut self,
+        v: &mut Values,
+        log: &Logger,
+    ) -> Result<EventUpdate, ModelError> {
+        self.event_iteration(v, log)
+    }
+
+    fn completed_integrator_step(
+        &mut self,
+        v: &mut Values,
+        _log: &Logger,
+    ) -> Result<bool, ModelError> {
+        self.accepted_step(v)
     }
 
     fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), StateError> {
@@ -860,6 +869,7 @@ persistent!(Manipulator {
     held,
     measured,
     unreachable_warned,
+    latched,
     ..
 });
 persistent!(Follow {

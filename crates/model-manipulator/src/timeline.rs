@@ -113,6 +113,12 @@ impl Timeline {
         self.period
     }
 
+    /// The instants in [0, period) where a phase begins, ascending: the discrete parts of the
+    /// setpoint (`segment`, `switching`) change only there (Model Exchange's time events).
+    pub fn phase_starts(&self) -> impl Iterator<Item = f64> + '_ {
+        self.phases.iter().map(|(start, _)| *start)
+    }
+
     /// The setpoint at time `t` ≥ 0 (periodic with [`Timeline::period`]).
     pub fn at(&self, t: f64) -> Setpoint {
         let local = if self.period > 0.0 {

@@ -1,14 +1,16 @@
 //! The FMI 2.0 Co-Simulation table: one row per function of `fmi2Functions.h` (see
 //! [`crate::abi`] for the row kinds), and the few bodies only FMI 2 has.
 //!
-//! Allowed modes follow the state table of FMI 2.0 Co-Simulation (standard §4.2.4).
+//! Allowed modes follow the state tables of FMI 2.0 Co-Simulation (standard §4.2.4) and
+//! Model Exchange (§3.2.3), the latter for models that declare it
+//! ([`ModelInfo::model_exchange`](crate::model::ModelInfo::model_exchange)); a Model Exchange
+//! function on a Co-Simulation instance, or on an FMU without Model Exchange, logs an Error.
 //! `stepCanceled`/`stepInProgress` never occur (steps are synchronous). A `doStep` the model
 //! refuses before computing anything (more internal steps than it allows per call) returns
 //! Discard with the time unchanged (`fmi2LastSuccessfulTime` = the communication point): the
 //! instance stays in step mode, so the master may retry with a smaller step at once, which is
 //! more than the standard's `stepFailed` state requires. The standard's `error` state is
-//! [`Mode::Terminated`](crate::instance::Mode::Terminated) here. Model Exchange functions exist
-//! (importers resolve every symbol) and log an Error.
+//! [`Mode::Terminated`](crate::instance::Mode::Terminated) here.
 
 #![allow(non_snake_case)]
 
@@ -17,22 +19,23 @@ use std::mem::MaybeUninit;
 
 use fmi_sys::fmi2::*;
 
+use super::ffi::convert::fill;
 use super::ffi::string;
-use super::modes::{ANY, I, N, NEVER, S, T};
+use super::modes::{ANY, C, E, I, N, NEVER, S, T};
 use super::shared;
 use crate::description::FmiVersion;
-use crate::instance::{Instance, ModeMask};
+use crate::instance::{Instance, Interface, ModeMask};
 use crate::logger::{Logger, Sink};
 use crate::registry::Catalog;
 use crate::resources::fmi2_resource_dir;
 use crate::status::Status;
 
-/// Getting values, directional derivatives (§4.2.4: not before initialization).
-const GET: ModeMask = N | S | T;
+/// Getting values, directional derivatives (§3.2.3, §4.2.4: not before initialization).
+const GET: ModeMask = N | S | T | E | C;
 /// Setting values (which ones, per mode, [`crate::access`] decides).
-const SET: ModeMask = I | N | S;
-
-const NO_ME: &str = "not supported: this FMU implements Co-Simulation only";
+const SET: ModeMask = I | N | S | E | C;
+/// Model Exchange: states, derivatives and indicators can be read once initialization began.
+const ME_GET: ModeMask = N | E | C | T;
 
 /// The FMI 2.0 table: calls `$crate::$callback! { $pass fmi2 rows… }`, the FMU-state rows
 /// added by [`__fmi_state_rows!`](crate::__fmi_state_rows) from the header's names and types.
@@ -55,7 +58,7 @@ macro_rules! __fmi2_table {
                 => call { [I] () |inst, f| inst.setup_experiment(startTime, (stopTimeDefined != 0).then_some(stopTime)) };
             fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status => call { [I] () |inst, f| inst.enter_initialization() };
             fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status => call { [N] () |inst, f| inst.exit_initialization_in(f) };
-            fmi2Terminate(c: fmi2Component) -> fmi2Status => call { [S] () |inst, f| inst.terminate() };
+            fmi2Terminate(c: fmi2Component) -> fmi2Status => call { [S | E | C] () |inst, f| inst.terminate() };
             fmi2Reset(c: fmi2Component) -> fmi2Status => call { [ANY] () |inst, f| inst.reset() };
 
             fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status
@@ -79,16 +82,31 @@ macro_rules! __fmi2_table {
                 => call { [GET] (vUnknown_ref: read[nUnknown], vKnown_ref: read[nKnown], dvKnown: read[nKnown], dvUnknown: write[nUnknown])
                     |inst, f| shared::derivative(inst, f, vUnknown_ref, vKnown_ref, dvKnown, dvUnknown, false) };
 
-            fmi2EnterEventMode(c: fmi2Component) -> fmi2Status => refuse { NO_ME };
-            fmi2NewDiscreteStates(c: fmi2Component, eventInfo: *mut fmi2EventInfo) -> fmi2Status => refuse { NO_ME };
-            fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status => refuse { NO_ME };
-            fmi2CompletedIntegratorStep(c: fmi2Component, noSetFMUStatePriorToCurrentPoint: fmi2Boolean, enterEventMode: *mut fmi2Boolean, terminateSimulation: *mut fmi2Boolean) -> fmi2Status => refuse { NO_ME };
-            fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status => refuse { NO_ME };
-            fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status => refuse { NO_ME };
-            fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status => refuse { NO_ME };
-            fmi2GetEventIndicators(c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status => refuse { NO_ME };
-            fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status => refuse { NO_ME };
-            fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status => refuse { NO_ME };
+            // Model Exchange (§3.2).
+            fmi2EnterEventMode(c: fmi2Component) -> fmi2Status => call { [E | C] () |inst, f| inst.enter_event_mode(f) };
+            fmi2NewDiscreteStates(c: fmi2Component, eventInfo: *mut fmi2EventInfo) -> fmi2Status
+                => call { [E] (eventInfo: out) |inst, f| new_discrete_states(inst, f, eventInfo) };
+            fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status => call { [E] () |inst, f| inst.enter_continuous_time_mode(f) };
+            fmi2CompletedIntegratorStep(c: fmi2Component, noSetFMUStatePriorToCurrentPoint: fmi2Boolean, enterEventMode: *mut fmi2Boolean, terminateSimulation: *mut fmi2Boolean) -> fmi2Status
+                => call { [C] (enterEventMode: out, terminateSimulation: out) |inst, f| match inst.completed_integrator_step(f) {
+                    Ok(event) => {
+                        enterEventMode.write(fmi2Boolean::from(event));
+                        terminateSimulation.write(fmi2False as fmi2Boolean);
+                        Status::Ok
+                    }
+                    Err(s) => s,
+                } };
+            fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status => call { [E | C] () |inst, f| inst.set_time(f, time) };
+            fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status
+                => call { [C] (x: read[nx]) |inst, f| inst.set_continuous_states(f, x) };
+            fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status
+                => call { [ME_GET] (derivatives: write[nx]) |inst, f| inst.get_derivatives(f, fill(derivatives, 0.0)) };
+            fmi2GetEventIndicators(c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status
+                => call { [ME_GET] (eventIndicators: write[ni]) |inst, f| inst.get_event_indicators(f, fill(eventIndicators, 0.0)) };
+            fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status
+                => call { [ME_GET] (x: write[nx]) |inst, f| inst.get_continuous_states(f, fill(x, 0.0)) };
+            fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status
+                => call { [I | ME_GET] (x_nominal: write[nx]) |inst, f| inst.get_nominals(f, fill(x_nominal, 0.0)) };
 
             fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status
                 => refuse { [SET] "not supported (canInterpolateInputs = false)" };
@@ -118,8 +136,8 @@ crate::__fmi2_table!(__fmi_impls());
 /// Names of every function of the table (for the export tests).
 pub const FUNCTIONS: &[&str] = crate::__fmi2_table!(__fmi_names());
 
-/// `fmi2Instantiate`: unpacks the callbacks and strings and instantiates a Co-Simulation
-/// instance of the catalog's model with that GUID.
+/// `fmi2Instantiate`: unpacks the callbacks and strings and instantiates a Co-Simulation or
+/// Model Exchange instance of the catalog's model with that GUID.
 ///
 /// # Safety
 /// Each pointer is NULL or valid for the call: `functions` a callback struct, the strings
@@ -161,21 +179,53 @@ unsafe fn instantiate(
         },
         loggingOn != 0,
     );
-    if fmuType != fmi2Type_fmi2CoSimulation {
-        log.error(&format!(
-            "{function}: this FMU implements Co-Simulation only (fmuType {fmuType}); returning NULL"
-        ));
-        return std::ptr::null_mut();
-    }
+    #[allow(non_upper_case_globals)]
+    let interface = match fmuType {
+        fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+        fmi2Type_fmi2ModelExchange => Interface::ModelExchange,
+        other => {
+            log.error(&format!(
+                "{function}: fmuType {other} is neither fmi2ModelExchange nor fmi2CoSimulation; \
+                 returning NULL"
+            ));
+            return std::ptr::null_mut();
+        }
+    };
     shared::instantiate(
         catalog,
         FmiVersion::Fmi2,
+        interface,
         function,
         name.as_deref(),
         guid.as_deref(),
         fmi2_resource_dir(location.as_deref()),
         log,
     )
+}
+
+/// `fmi2NewDiscreteStates`: one event iteration, reported in `eventInfo` (written on success
+/// only).
+fn new_discrete_states(
+    inst: &mut Instance,
+    function: &str,
+    event_info: &mut MaybeUninit<fmi2EventInfo>,
+) -> Status {
+    match inst.update_discrete_states(function) {
+        Ok(u) => {
+            event_info.write(fmi2EventInfo {
+                newDiscreteStatesNeeded: fmi2Boolean::from(u.discrete_states_need_update),
+                terminateSimulation: fmi2Boolean::from(u.terminate_simulation),
+                nominalsOfContinuousStatesChanged: fmi2False as fmi2Boolean,
+                valuesOfContinuousStatesChanged: fmi2Boolean::from(
+                    u.values_of_continuous_states_changed,
+                ),
+                nextEventTimeDefined: fmi2Boolean::from(u.next_event_time.is_some()),
+                nextEventTime: u.next_event_time.unwrap_or(0.0),
+            });
+            Status::Ok
+        }
+        Err(s) => s,
+    }
 }
 
 /// `fmi2Get…Status` of the one status kind `kind` that has a value of this type.

@@ -1,12 +1,13 @@
 //! The FMI 3.0 Co-Simulation table: one row per function of `fmi3Functions.h` (see
 //! [`crate::abi`] for the row kinds), and the few bodies only FMI 3 has.
 //!
-//! Allowed modes follow the state machine of FMI 3.0 Co-Simulation (standard §4.2.4 / §2.3).
-//! Event mode, configuration modes and intermediate update never occur; the standard's
-//! consequence of Error (and our Terminated) is
-//! [`Mode::Terminated`](crate::instance::Mode::Terminated). Model Exchange, Scheduled
-//! Execution, event mode, clocks and configuration mode are not declared; their functions exist
-//! and log an Error.
+//! Allowed modes follow the state machines of FMI 3.0 Co-Simulation (standard §4.2.4 / §2.3)
+//! and Model Exchange (§3.2), the latter for models that declare it
+//! ([`ModelInfo::model_exchange`](crate::model::ModelInfo::model_exchange)). Co-Simulation
+//! never enters event mode (`hasEventMode = false`); configuration modes and intermediate
+//! update never occur; the standard's consequence of Error (and our Terminated) is
+//! [`Mode::Terminated`](crate::instance::Mode::Terminated). Scheduled Execution, clocks and
+//! configuration mode are not declared; their functions exist and log an Error.
 
 #![allow(non_snake_case)]
 
@@ -16,10 +17,11 @@ use std::mem::MaybeUninit;
 use fmi_sys::fmi3::*;
 
 use super::ffi::string;
-use super::modes::{ANY, I, N, NEVER, S, T};
+use super::ffi::convert::fill;
+use super::modes::{ANY, C, E, I, N, NEVER, S, T};
 use super::shared;
 use crate::description::FmiVersion;
-use crate::instance::{Instance, ModeMask};
+use crate::instance::{Instance, Interface, ModeMask};
 use crate::logger::{Logger, Sink};
 use crate::registry::Catalog;
 use crate::resources::fmi3_resource_dir;
@@ -27,16 +29,18 @@ use crate::status::Status;
 use crate::variables::{Causality, ValueRef};
 
 /// Getting values (FMI 3 allows it already in Instantiated).
-const GET: ModeMask = I | N | S | T;
+const GET: ModeMask = I | N | S | T | E | C;
 /// Setting values (which ones, per mode, [`crate::access`] decides).
-const SET: ModeMask = I | N | S;
+const SET: ModeMask = I | N | S | E | C;
 /// Derivatives (not before initialization).
-const DERIVATIVES: ModeMask = N | S | T;
+const DERIVATIVES: ModeMask = N | S | T | E | C;
+/// Model Exchange: states, derivatives and indicators can be read once initialization began.
+const ME_GET: ModeMask = N | E | C | T;
 
 const NO_CONFIG: &str = "not supported: this FMU has no structural parameters";
 const NO_CLOCKS: &str = "not supported: this FMU has no clocks";
 const NO_EVENTS: &str = "not supported (hasEventMode = false)";
-const NO_ME: &str = "not supported: this FMU implements Co-Simulation only";
+const NO_SE: &str = "not supported: this FMU implements Co-Simulation and Model Exchange only";
 
 /// The FMI 3.0 table: calls `$crate::$callback! { $pass fmi3 rows… }`, the FMU-state rows
 /// added by [`__fmi_state_rows!`](crate::__fmi_state_rows) from the header's names and types.
@@ -51,9 +55,9 @@ macro_rules! __fmi3_table {
             fmi3SetDebugLogging(instance: fmi3Instance, loggingOn: fmi3Boolean, nCategories: usize, categories: *const fmi3String) -> fmi3Status
                 => call { [ANY] (categories: names[nCategories]) |inst, f| shared::set_debug_logging(inst, f, loggingOn, &categories) };
             fmi3InstantiateModelExchange(instanceName: fmi3String, instantiationToken: fmi3String, resourcePath: fmi3String, visible: fmi3Boolean, loggingOn: fmi3Boolean, instanceEnvironment: fmi3InstanceEnvironment, logMessage: fmi3LogMessageCallback) -> fmi3Instance
-                => new { |catalog, f| refuse_instantiation(f, loggingOn, instanceEnvironment, logMessage) };
+                => new { |catalog, f| instantiate(catalog, f, Interface::ModelExchange, instanceName, instantiationToken, resourcePath, loggingOn, instanceEnvironment, logMessage) };
             fmi3InstantiateCoSimulation(instanceName: fmi3String, instantiationToken: fmi3String, resourcePath: fmi3String, visible: fmi3Boolean, loggingOn: fmi3Boolean, eventModeUsed: fmi3Boolean, earlyReturnAllowed: fmi3Boolean, requiredIntermediateVariables: *const fmi3ValueReference, nRequiredIntermediateVariables: usize, instanceEnvironment: fmi3InstanceEnvironment, logMessage: fmi3LogMessageCallback, intermediateUpdate: fmi3IntermediateUpdateCallback) -> fmi3Instance
-                => new { |catalog, f| instantiate(catalog, f, instanceName, instantiationToken, resourcePath, loggingOn, instanceEnvironment, logMessage) };
+                => new { |catalog, f| instantiate(catalog, f, Interface::CoSimulation, instanceName, instantiationToken, resourcePath, loggingOn, instanceEnvironment, logMessage) };
             fmi3InstantiateScheduledExecution(instanceName: fmi3String, instantiationToken: fmi3String, resourcePath: fmi3String, visible: fmi3Boolean, loggingOn: fmi3Boolean, instanceEnvironment: fmi3InstanceEnvironment, logMessage: fmi3LogMessageCallback, clockUpdate: fmi3ClockUpdateCallback, lockPreemption: fmi3LockPreemptionCallback, unlockPreemption: fmi3UnlockPreemptionCallback) -> fmi3Instance
                 => new { |catalog, f| refuse_instantiation(f, loggingOn, instanceEnvironment, logMessage) };
             fmi3FreeInstance(instance: fmi3Instance) => free {};
@@ -64,8 +68,12 @@ macro_rules! __fmi3_table {
                     failed => failed,
                 } };
             fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status => call { [N] () |inst, f| inst.exit_initialization_in(f) };
-            fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status => refuse { NO_EVENTS };
-            fmi3Terminate(instance: fmi3Instance) -> fmi3Status => call { [S] () |inst, f| inst.terminate() };
+            // Co-Simulation has no event mode; Model Exchange enters it from Continuous-Time Mode.
+            fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status => call { [S | C] () |inst, f| match inst.interface() {
+                    Interface::CoSimulation => inst.fail(Status::Error, &format!("{f}: {NO_EVENTS}")),
+                    Interface::ModelExchange => inst.enter_event_mode(f),
+                } };
+            fmi3Terminate(instance: fmi3Instance) -> fmi3Status => call { [S | E | C] () |inst, f| inst.terminate() };
             fmi3Reset(instance: fmi3Instance) -> fmi3Status => call { [ANY] () |inst, f| inst.reset() };
 
             fmi3GetFloat64(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize, values: *mut fmi3Float64, nValues: usize) -> fmi3Status
@@ -133,21 +141,52 @@ macro_rules! __fmi3_table {
             fmi3SetShiftDecimal(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize, shifts: *const fmi3Float64) -> fmi3Status => refuse { NO_CLOCKS };
             fmi3SetShiftFraction(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize, counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) -> fmi3Status => refuse { NO_CLOCKS };
             fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status => refuse { NO_CLOCKS };
-            fmi3UpdateDiscreteStates(instance: fmi3Instance, discreteStatesNeedUpdate: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean, nominalsOfContinuousStatesChanged: *mut fmi3Boolean, valuesOfContinuousStatesChanged: *mut fmi3Boolean, nextEventTimeDefined: *mut fmi3Boolean, nextEventTime: *mut fmi3Float64) -> fmi3Status => refuse { NO_EVENTS };
+            fmi3UpdateDiscreteStates(instance: fmi3Instance, discreteStatesNeedUpdate: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean, nominalsOfContinuousStatesChanged: *mut fmi3Boolean, valuesOfContinuousStatesChanged: *mut fmi3Boolean, nextEventTimeDefined: *mut fmi3Boolean, nextEventTime: *mut fmi3Float64) -> fmi3Status
+                => call { [S | E] (discreteStatesNeedUpdate: out, terminateSimulation: out, nominalsOfContinuousStatesChanged: out, valuesOfContinuousStatesChanged: out, nextEventTimeDefined: out, nextEventTime: out)
+                    |inst, f| match inst.interface() {
+                        Interface::CoSimulation => inst.fail(Status::Error, &format!("{f}: {NO_EVENTS}")),
+                        Interface::ModelExchange => match inst.update_discrete_states(f) {
+                            Ok(u) => {
+                                discreteStatesNeedUpdate.write(u.discrete_states_need_update);
+                                terminateSimulation.write(u.terminate_simulation);
+                                nominalsOfContinuousStatesChanged.write(false);
+                                valuesOfContinuousStatesChanged.write(u.values_of_continuous_states_changed);
+                                nextEventTimeDefined.write(u.next_event_time.is_some());
+                                nextEventTime.write(u.next_event_time.unwrap_or(0.0));
+                                Status::Ok
+                            }
+                            Err(s) => s,
+                        },
+                    } };
 
-            fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status => refuse { NO_ME };
-            fmi3CompletedIntegratorStep(instance: fmi3Instance, noSetFMUStatePriorToCurrentPoint: fmi3Boolean, enterEventMode: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean) -> fmi3Status => refuse { NO_ME };
-            fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status => refuse { NO_ME };
-            fmi3SetContinuousStates(instance: fmi3Instance, continuousStates: *const fmi3Float64, nContinuousStates: usize) -> fmi3Status => refuse { NO_ME };
-            fmi3GetContinuousStateDerivatives(instance: fmi3Instance, derivatives: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status => refuse { NO_ME };
-            fmi3GetEventIndicators(instance: fmi3Instance, eventIndicators: *mut fmi3Float64, nEventIndicators: usize) -> fmi3Status => refuse { NO_ME };
-            fmi3GetContinuousStates(instance: fmi3Instance, continuousStates: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status => refuse { NO_ME };
-            fmi3GetNominalsOfContinuousStates(instance: fmi3Instance, nominals: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status => refuse { NO_ME };
-            // A Co-Simulation FMU has neither event indicators nor continuous states visible to the importer.
+            // Model Exchange (§3.2).
+            fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status => call { [E] () |inst, f| inst.enter_continuous_time_mode(f) };
+            fmi3CompletedIntegratorStep(instance: fmi3Instance, noSetFMUStatePriorToCurrentPoint: fmi3Boolean, enterEventMode: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean) -> fmi3Status
+                => call { [C] (enterEventMode: out, terminateSimulation: out) |inst, f| match inst.completed_integrator_step(f) {
+                    Ok(event) => {
+                        enterEventMode.write(event);
+                        terminateSimulation.write(false);
+                        Status::Ok
+                    }
+                    Err(s) => s,
+                } };
+            fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status => call { [E | C] () |inst, f| inst.set_time(f, time) };
+            fmi3SetContinuousStates(instance: fmi3Instance, continuousStates: *const fmi3Float64, nContinuousStates: usize) -> fmi3Status
+                => call { [C] (continuousStates: read[nContinuousStates]) |inst, f| inst.set_continuous_states(f, continuousStates) };
+            fmi3GetContinuousStateDerivatives(instance: fmi3Instance, derivatives: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status
+                => call { [ME_GET] (derivatives: write[nContinuousStates]) |inst, f| inst.get_derivatives(f, fill(derivatives, 0.0)) };
+            fmi3GetEventIndicators(instance: fmi3Instance, eventIndicators: *mut fmi3Float64, nEventIndicators: usize) -> fmi3Status
+                => call { [ME_GET] (eventIndicators: write[nEventIndicators]) |inst, f| inst.get_event_indicators(f, fill(eventIndicators, 0.0)) };
+            fmi3GetContinuousStates(instance: fmi3Instance, continuousStates: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status
+                => call { [ME_GET] (continuousStates: write[nContinuousStates]) |inst, f| inst.get_continuous_states(f, fill(continuousStates, 0.0)) };
+            fmi3GetNominalsOfContinuousStates(instance: fmi3Instance, nominals: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status
+                => call { [I | ME_GET] (nominals: write[nContinuousStates]) |inst, f| inst.get_nominals(f, fill(nominals, 0.0)) };
+            // Importers ask before and after instantiation; a Co-Simulation instance has none
+            // visible to the importer.
             fmi3GetNumberOfEventIndicators(instance: fmi3Instance, nEventIndicators: *mut usize) -> fmi3Status
-                => call { [ANY] (nEventIndicators: out) |inst, f| { nEventIndicators.write(0); Status::Ok } };
+                => call { [ANY] (nEventIndicators: out) |inst, f| { nEventIndicators.write(inst.number_of_event_indicators()); Status::Ok } };
             fmi3GetNumberOfContinuousStates(instance: fmi3Instance, nContinuousStates: *mut usize) -> fmi3Status
-                => call { [ANY] (nContinuousStates: out) |inst, f| { nContinuousStates.write(0); Status::Ok } };
+                => call { [ANY] (nContinuousStates: out) |inst, f| { nContinuousStates.write(inst.number_of_continuous_states()); Status::Ok } };
 
             // Step mode is entered from event mode, which this FMU never uses.
             fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status => call { [NEVER] () |inst, f| Status::Ok };
@@ -162,7 +201,7 @@ macro_rules! __fmi3_table {
                     lastSuccessfulTime.write(inst.values().time());
                     status
                 } };
-            fmi3ActivateModelPartition(instance: fmi3Instance, clockReference: fmi3ValueReference, activationTime: fmi3Float64) -> fmi3Status => refuse { NO_ME };
+            fmi3ActivateModelPartition(instance: fmi3Instance, clockReference: fmi3ValueReference, activationTime: fmi3Float64) -> fmi3Status => refuse { NO_SE };
         }
     };
 }
@@ -176,9 +215,10 @@ fn logger(env: fmi3InstanceEnvironment, log: fmi3LogMessageCallback, on: bool) -
     log.map(|log| Logger::new(Sink::Fmi3 { log, env }, on))
 }
 
-/// `fmi3InstantiateCoSimulation`: unpacks the strings and instantiates the catalog's model with
-/// that token. `eventModeUsed` is allowed and harmless (this FMU has no events, so it never asks
-/// for event mode); intermediate update is not provided (`providesIntermediateUpdate = false`).
+/// `fmi3InstantiateCoSimulation` / `fmi3InstantiateModelExchange`: unpacks the strings and
+/// instantiates the catalog's model with that token for `interface`. In Co-Simulation
+/// `eventModeUsed` is allowed and harmless (`hasEventMode = false`: the FMU never asks for
+/// event mode); intermediate update is not provided (`providesIntermediateUpdate = false`).
 ///
 /// # Safety
 /// The strings are NULL or NUL-terminated, valid for the call.
@@ -186,6 +226,7 @@ fn logger(env: fmi3InstanceEnvironment, log: fmi3LogMessageCallback, on: bool) -
 unsafe fn instantiate(
     catalog: &'static Catalog,
     function: &str,
+    interface: Interface,
     instanceName: fmi3String,
     instantiationToken: fmi3String,
     resourcePath: fmi3String,
@@ -207,6 +248,7 @@ unsafe fn instantiate(
     shared::instantiate(
         catalog,
         FmiVersion::Fmi3,
+        interface,
         function,
         name.as_deref(),
         token.as_deref(),
@@ -215,14 +257,17 @@ unsafe fn instantiate(
     )
 }
 
-/// Model Exchange and Scheduled Execution: logs why not and returns NULL.
+/// Scheduled Execution: logs why not and returns NULL.
 fn refuse_instantiation(
     function: &str,
     loggingOn: fmi3Boolean,
     instanceEnvironment: fmi3InstanceEnvironment,
     logMessage: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    let why = format!("{function}: this FMU implements Co-Simulation only; returning NULL");
+    let why = format!(
+        "{function}: this FMU implements Co-Simulation (and Model Exchange where declared) only; \
+         returning NULL"
+    );
     match logger(instanceEnvironment, logMessage, loggingOn) {
         Some(log) => log.error(&why),
         None => eprintln!("{why}"),

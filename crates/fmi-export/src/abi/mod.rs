@@ -55,8 +55,12 @@ pub mod modes {
     pub const S: ModeMask = Mode::StepMode.bit();
     /// Terminated (also the standard's `error` state).
     pub const T: ModeMask = Mode::Terminated.bit();
+    /// Event Mode (Model Exchange).
+    pub const E: ModeMask = Mode::EventMode.bit();
+    /// Continuous-Time Mode (Model Exchange).
+    pub const C: ModeMask = Mode::ContinuousTimeMode.bit();
     /// Every mode except Fatal.
-    pub const ANY: ModeMask = I | N | S | T;
+    pub const ANY: ModeMask = I | N | S | T | E | C;
     /// No mode: a function whose precondition never holds here (always an illegal call).
     pub const NEVER: ModeMask = 0;
 }

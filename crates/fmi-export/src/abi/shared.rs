@@ -9,18 +9,19 @@ use std::path::PathBuf;
 use super::ffi::convert::{fill, StateSlot};
 use super::handles::{self, Handle};
 use crate::description::FmiVersion;
-use crate::instance::{Instance, Scalar};
+use crate::instance::{Instance, Interface, Scalar};
 use crate::logger::{Category, Logger};
 use crate::model::ModelContext;
 use crate::registry::Catalog;
 use crate::status::Status;
 use crate::variables::ValueRef;
 
-/// Creates an instance of the model whose `version` token is `token` and returns its handle, or
-/// logs why not through `log` and returns NULL.
+/// Creates an instance (for `interface`) of the model whose `version` token is `token` and
+/// returns its handle, or logs why not through `log` and returns NULL.
 pub fn instantiate(
     catalog: &'static Catalog,
     version: FmiVersion,
+    interface: Interface,
     function: &str,
     instance_name: Option<&str>,
     token: Option<&str>,
@@ -83,7 +84,7 @@ pub fn instantiate(
     let Some(handle) = Handle::fresh() else {
         return refuse(&log, "no instance handle is left".into());
     };
-    match Instance::new(prepared, ctx, log) {
+    match Instance::with_interface(prepared, ctx, log, interface) {
         Ok(inst) => {
             handles::register(handle, inst);
             handle.to_ptr()
