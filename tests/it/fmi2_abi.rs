@@ -105,7 +105,10 @@ fn wrong_call_order_is_an_illegal_call_sequence() {
     ));
     assert_eq!(unsafe { fmi2CancelStep(fmu.c) }, ERROR);
     assert_eq!(unsafe { fmi2SetTime(fmu.c, 0.0) }, ERROR);
-    assert!(contains(&fmu.errors(), "fmi2SetTime: not supported"));
+    assert!(contains(
+        &fmu.errors(),
+        "fmi2SetTime: a Model Exchange function, but this instance was instantiated for Co-Simulation"
+    ));
 }
 
 #[test]

@@ -35,6 +35,8 @@ mod manipulator_fmu;
 mod manipulator_importers;
 mod master_reference;
 mod model_description;
+mod model_exchange;
+mod model_exchange_states;
 mod nonlinear_reference;
 mod one_model_per_binary;
 mod paper_tables;

@@ -40,9 +40,9 @@ pub fn set_refusal(v: &Variable, mode: Mode) -> Option<&'static str> {
         {
             None
         }
-        Mode::ContinuousTimeMode => Some(
-            "only continuous inputs can be set in Continuous-Time Mode (others in Event Mode)",
-        ),
+        Mode::ContinuousTimeMode => {
+            Some("only continuous inputs can be set in Continuous-Time Mode (others in Event Mode)")
+        }
         _ => Some("values cannot be set in this mode"),
     }
 }

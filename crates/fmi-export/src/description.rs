@@ -554,7 +554,11 @@ fn write_structure_fmi3(
         )?;
     }
     for vr in me.map_or(&[][..], |me| me.event_indicators) {
-        element(w, "EventIndicator", &vec![("valueReference", vr.to_string())])?;
+        element(
+            w,
+            "EventIndicator",
+            &vec![("valueReference", vr.to_string())],
+        )?;
     }
     Ok(())
 }

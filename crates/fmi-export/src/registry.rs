@@ -148,7 +148,11 @@ pub fn check_model_exchange(
         .continuous_states
         .iter()
         .flat_map(|s| [("state", s.state), ("derivative", s.derivative)])
-        .chain(me.event_indicators.iter().map(|&vr| ("event indicator", vr)));
+        .chain(
+            me.event_indicators
+                .iter()
+                .map(|&vr| ("event indicator", vr)),
+        );
     for (role, vr) in declared {
         let Some(v) = find(vr) else {
             return fail(format!("Model Exchange {role} vr {vr} is no variable"));
@@ -167,7 +171,10 @@ pub fn check_model_exchange(
     }
     for s in me.continuous_states {
         if !(s.nominal > 0.0 && s.nominal.is_finite()) {
-            return fail(format!("state vr {}: nominal {} is not > 0", s.state, s.nominal));
+            return fail(format!(
+                "state vr {}: nominal {} is not > 0",
+                s.state, s.nominal
+            ));
         }
         for &d in s.depends_on.unwrap_or(&[]) {
             let state = me.continuous_states.iter().any(|x| x.state == d);

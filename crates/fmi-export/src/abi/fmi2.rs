@@ -35,6 +35,8 @@ const GET: ModeMask = N | S | T | E | C;
 /// Setting values (which ones, per mode, [`crate::access`] decides).
 const SET: ModeMask = I | N | S | E | C;
 /// Model Exchange: states, derivatives and indicators can be read once initialization began.
+/// (`S` in the mask of a Model Exchange row only lets a Co-Simulation instance, the only one in
+/// Step Mode, reach the row's refusal that names the interface.)
 const ME_GET: ModeMask = N | E | C | T;
 
 /// The FMI 2.0 table: calls `$crate::$callback! { $pass fmi2 rows… }`, the FMU-state rows
@@ -83,12 +85,12 @@ macro_rules! __fmi2_table {
                     |inst, f| shared::derivative(inst, f, vUnknown_ref, vKnown_ref, dvKnown, dvUnknown, false) };
 
             // Model Exchange (§3.2).
-            fmi2EnterEventMode(c: fmi2Component) -> fmi2Status => call { [E | C] () |inst, f| inst.enter_event_mode(f) };
+            fmi2EnterEventMode(c: fmi2Component) -> fmi2Status => call { [S | E | C] () |inst, f| inst.enter_event_mode(f) };
             fmi2NewDiscreteStates(c: fmi2Component, eventInfo: *mut fmi2EventInfo) -> fmi2Status
-                => call { [E] (eventInfo: out) |inst, f| new_discrete_states(inst, f, eventInfo) };
-            fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status => call { [E] () |inst, f| inst.enter_continuous_time_mode(f) };
+                => call { [S | E] (eventInfo: out) |inst, f| new_discrete_states(inst, f, eventInfo) };
+            fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status => call { [S | E] () |inst, f| inst.enter_continuous_time_mode(f) };
             fmi2CompletedIntegratorStep(c: fmi2Component, noSetFMUStatePriorToCurrentPoint: fmi2Boolean, enterEventMode: *mut fmi2Boolean, terminateSimulation: *mut fmi2Boolean) -> fmi2Status
-                => call { [C] (enterEventMode: out, terminateSimulation: out) |inst, f| match inst.completed_integrator_step(f) {
+                => call { [S | C] (enterEventMode: out, terminateSimulation: out) |inst, f| match inst.completed_integrator_step(f) {
                     Ok(event) => {
                         enterEventMode.write(fmi2Boolean::from(event));
                         terminateSimulation.write(fmi2False as fmi2Boolean);
@@ -96,17 +98,17 @@ macro_rules! __fmi2_table {
                     }
                     Err(s) => s,
                 } };
-            fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status => call { [E | C] () |inst, f| inst.set_time(f, time) };
+            fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status => call { [S | E | C] () |inst, f| inst.set_time(f, time) };
             fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status
-                => call { [C] (x: read[nx]) |inst, f| inst.set_continuous_states(f, x) };
+                => call { [S | C] (x: read[nx]) |inst, f| inst.set_continuous_states(f, x) };
             fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status
-                => call { [ME_GET] (derivatives: write[nx]) |inst, f| inst.get_derivatives(f, fill(derivatives, 0.0)) };
+                => call { [S | ME_GET] (derivatives: write[nx]) |inst, f| inst.get_derivatives(f, fill(derivatives, 0.0)) };
             fmi2GetEventIndicators(c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status
-                => call { [ME_GET] (eventIndicators: write[ni]) |inst, f| inst.get_event_indicators(f, fill(eventIndicators, 0.0)) };
+                => call { [S | ME_GET] (eventIndicators: write[ni]) |inst, f| inst.get_event_indicators(f, fill(eventIndicators, 0.0)) };
             fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status
-                => call { [ME_GET] (x: write[nx]) |inst, f| inst.get_continuous_states(f, fill(x, 0.0)) };
+                => call { [S | ME_GET] (x: write[nx]) |inst, f| inst.get_continuous_states(f, fill(x, 0.0)) };
             fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status
-                => call { [I | ME_GET] (x_nominal: write[nx]) |inst, f| inst.get_nominals(f, fill(x_nominal, 0.0)) };
+                => call { [I | S | ME_GET] (x_nominal: write[nx]) |inst, f| inst.get_nominals(f, fill(x_nominal, 0.0)) };
 
             fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status
                 => refuse { [SET] "not supported (canInterpolateInputs = false)" };

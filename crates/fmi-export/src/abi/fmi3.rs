@@ -16,8 +16,8 @@ use std::mem::MaybeUninit;
 
 use fmi_sys::fmi3::*;
 
-use super::ffi::string;
 use super::ffi::convert::fill;
+use super::ffi::string;
 use super::modes::{ANY, C, E, I, N, NEVER, S, T};
 use super::shared;
 use crate::description::FmiVersion;
@@ -35,6 +35,8 @@ const SET: ModeMask = I | N | S | E | C;
 /// Derivatives (not before initialization).
 const DERIVATIVES: ModeMask = N | S | T | E | C;
 /// Model Exchange: states, derivatives and indicators can be read once initialization began.
+/// (`S` in the mask of a Model Exchange row only lets a Co-Simulation instance, the only one in
+/// Step Mode, reach the row's refusal that names the interface.)
 const ME_GET: ModeMask = N | E | C | T;
 
 const NO_CONFIG: &str = "not supported: this FMU has no structural parameters";
@@ -160,9 +162,9 @@ macro_rules! __fmi3_table {
                     } };
 
             // Model Exchange (§3.2).
-            fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status => call { [E] () |inst, f| inst.enter_continuous_time_mode(f) };
+            fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status => call { [S | E] () |inst, f| inst.enter_continuous_time_mode(f) };
             fmi3CompletedIntegratorStep(instance: fmi3Instance, noSetFMUStatePriorToCurrentPoint: fmi3Boolean, enterEventMode: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean) -> fmi3Status
-                => call { [C] (enterEventMode: out, terminateSimulation: out) |inst, f| match inst.completed_integrator_step(f) {
+                => call { [S | C] (enterEventMode: out, terminateSimulation: out) |inst, f| match inst.completed_integrator_step(f) {
                     Ok(event) => {
                         enterEventMode.write(event);
                         terminateSimulation.write(false);
@@ -170,17 +172,17 @@ macro_rules! __fmi3_table {
                     }
                     Err(s) => s,
                 } };
-            fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status => call { [E | C] () |inst, f| inst.set_time(f, time) };
+            fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status => call { [S | E | C] () |inst, f| inst.set_time(f, time) };
             fmi3SetContinuousStates(instance: fmi3Instance, continuousStates: *const fmi3Float64, nContinuousStates: usize) -> fmi3Status
-                => call { [C] (continuousStates: read[nContinuousStates]) |inst, f| inst.set_continuous_states(f, continuousStates) };
+                => call { [S | C] (continuousStates: read[nContinuousStates]) |inst, f| inst.set_continuous_states(f, continuousStates) };
             fmi3GetContinuousStateDerivatives(instance: fmi3Instance, derivatives: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status
-                => call { [ME_GET] (derivatives: write[nContinuousStates]) |inst, f| inst.get_derivatives(f, fill(derivatives, 0.0)) };
+                => call { [S | ME_GET] (derivatives: write[nContinuousStates]) |inst, f| inst.get_derivatives(f, fill(derivatives, 0.0)) };
             fmi3GetEventIndicators(instance: fmi3Instance, eventIndicators: *mut fmi3Float64, nEventIndicators: usize) -> fmi3Status
-                => call { [ME_GET] (eventIndicators: write[nEventIndicators]) |inst, f| inst.get_event_indicators(f, fill(eventIndicators, 0.0)) };
+                => call { [S | ME_GET] (eventIndicators: write[nEventIndicators]) |inst, f| inst.get_event_indicators(f, fill(eventIndicators, 0.0)) };
             fmi3GetContinuousStates(instance: fmi3Instance, continuousStates: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status
-                => call { [ME_GET] (continuousStates: write[nContinuousStates]) |inst, f| inst.get_continuous_states(f, fill(continuousStates, 0.0)) };
+                => call { [S | ME_GET] (continuousStates: write[nContinuousStates]) |inst, f| inst.get_continuous_states(f, fill(continuousStates, 0.0)) };
             fmi3GetNominalsOfContinuousStates(instance: fmi3Instance, nominals: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status
-                => call { [I | ME_GET] (nominals: write[nContinuousStates]) |inst, f| inst.get_nominals(f, fill(nominals, 0.0)) };
+                => call { [I | S | ME_GET] (nominals: write[nContinuousStates]) |inst, f| inst.get_nominals(f, fill(nominals, 0.0)) };
             // Importers ask before and after instantiation; a Co-Simulation instance has none
             // visible to the importer.
             fmi3GetNumberOfEventIndicators(instance: fmi3Instance, nEventIndicators: *mut usize) -> fmi3Status

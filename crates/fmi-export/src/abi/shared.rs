@@ -18,6 +18,7 @@ use crate::variables::ValueRef;
 
 /// Creates an instance (for `interface`) of the model whose `version` token is `token` and
 /// returns its handle, or logs why not through `log` and returns NULL.
+#[allow(clippy::too_many_arguments)]
 pub fn instantiate(
     catalog: &'static Catalog,
     version: FmiVersion,

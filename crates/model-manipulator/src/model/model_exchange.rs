@@ -88,7 +88,7 @@ fn trajectory_event(timeline: &Timeline, t: f64) -> (Latched, Option<f64>) {
             switching: s.switching,
         }
     };
-    if !(period > 0.0) {
+    if period.is_nan() || period <= 0.0 {
         return (latch(t), None);
     }
     let tol = EVENT_TOLERANCE * t.abs().max(1.0);
@@ -232,7 +232,10 @@ mod tests {
             assert!(next > t);
             for k in 1..50 {
                 let s = tl.at(t + (next - t) * k as f64 / 50.0);
-                assert_eq!((s.segment as i32, s.switching), (latched.segment, latched.switching));
+                assert_eq!(
+                    (s.segment as i32, s.switching),
+                    (latched.segment, latched.switching)
+                );
             }
             events += 1;
             t = next;
