@@ -36,6 +36,7 @@ mod manipulator_importers;
 mod master_reference;
 mod model_description;
 mod model_exchange;
+mod model_exchange_importers;
 mod model_exchange_states;
 mod nonlinear_reference;
 mod one_model_per_binary;
