@@ -116,3 +116,27 @@ def test_follow_mode_has_no_lag_in_model_exchange(name):
     lag = np.max(np.abs(cs["x"][1:] - (start[0] + cs["time"][1:] / stop * (end[0] - start[0]))))
     assert lag == pytest.approx(0.01 / stop * (end[0] - start[0]), rel=1e-6)
     print(f"{name}: follow mode, ME |theta - IK(input)| = {worst:.1e} rad; CS lags x by {lag:.1e} m")
+
+
+@pytest.mark.parametrize("name", MODEL_EXCHANGE)
+def test_a_switch_request_from_the_importer_is_an_event(name):
+    """Follow mode, delta switched by the FMU: fmpy changes switch_request at t = 0.3 in event
+    mode; delta's switch starts then, as in CS when the step from 0.3 sees the request, and
+    `switching` ends at the time event the FMU announced."""
+    signal = np.array([(0.0, 0), (0.3, 0), (0.3, 1), (4.0, 1)], dtype=[("time", float), ("switch_request", np.int32)])
+    params = dict(operating_mode=1, delta_source=2, x_ref=0.4, y_ref=0.6, target_x=0.3, target_y=0.6)
+    out = ["delta", "delta_dot", "switching", "segment"]
+    runs = {
+        kind: simulate(name, stop_time=4.0, output_interval=0.01, input=signal, start_values=params, output=out, **kw)
+        for kind, kw in [("me", dict(fmi_type="ModelExchange", solver="CVode")), ("cs", dict(fmi_type="CoSimulation"))]
+    }  # fmt: skip
+    cs, me = runs["cs"], rows_at(runs["me"], runs["cs"]["time"])
+    np.testing.assert_allclose(me["delta"], cs["delta"], rtol=0, atol=1e-12)
+    before, after = cs["time"] < 0.3 - 1e-9, cs["time"] > 0.3 + 1e-9
+    assert np.all(me["segment"][before] == 0) and np.all(me["segment"][after] == 1)
+    assert me["delta"][-1] != me["delta"][0], "the switch moved delta"
+    # switching: true from the request until the announced end, false after.
+    on = cs["time"][after][me["switching"][after]]
+    assert len(on) > 0 and np.all(np.diff(on) < 0.011), "one contiguous switching interval"
+    assert not me["switching"][-1] and np.all(~me["switching"][before])
+    np.testing.assert_array_equal(me["switching"][after][1:-1], cs["switching"][after][1:-1])
