@@ -550,6 +550,9 @@ fn a_switch_request_is_handled_in_event_mode() {
         assert_eq!(fmi3SetTime(me.inst, end + 1e-3), OK);
     }
     assert_eq!(me.discrete(), (segment0 + 1, true));
+    // An FMU state saved now keeps the latch and Continuous-Time Mode.
+    let mut saved = std::ptr::null_mut();
+    unsafe { assert_eq!(fmi3GetFMUState(me.inst, &mut saved), OK) };
     let delta_dot = me.get(&[vr::DELTA_DOT.vr()])[0];
     assert_eq!(delta_dot, 0.0, "the switch's δ motion has ended");
     unsafe {
@@ -558,4 +561,34 @@ fn a_switch_request_is_handled_in_event_mode() {
     }
     assert_eq!(me.event_iteration(), None);
     assert_eq!(me.discrete(), (segment0 + 1, false));
+    unsafe {
+        assert_eq!(fmi3SetFMUState(me.inst, saved), OK);
+        // Restored in Continuous-Time Mode, past the switch's end: still latched.
+        assert_eq!(fmi3SetTime(me.inst, end + 1e-3), OK);
+        assert_eq!(me.discrete(), (segment0 + 1, true));
+        assert_eq!(fmi3FreeFMUState(me.inst, &mut saved), OK);
+    }
+    // A Co-Simulation instance refuses the ME instance's state (saved in Continuous-Time Mode).
+    let cs = Fmu3::of(manipulator(), None);
+    let mut ct_state = std::ptr::null_mut();
+    let mut size = 0;
+    let mut bytes = Vec::new();
+    unsafe {
+        assert_eq!(fmi3GetFMUState(me.inst, &mut ct_state), OK);
+        assert_eq!(fmi3SerializedFMUStateSize(me.inst, ct_state, &mut size), OK);
+        bytes.resize(size, 0u8);
+        assert_eq!(
+            fmi3SerializeFMUState(me.inst, ct_state, bytes.as_mut_ptr(), size),
+            OK
+        );
+        let mut into = std::ptr::null_mut();
+        assert_eq!(
+            fmi3DeserializeFMUState(cs.inst, bytes.as_ptr(), size, &mut into),
+            ERROR
+        );
+    }
+    assert!(cs
+        .messages()
+        .iter()
+        .any(|m| m.contains("by an instance of the other interface")));
 }

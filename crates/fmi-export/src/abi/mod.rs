@@ -262,7 +262,8 @@ macro_rules! __fmi_export_fn {
     };
 }
 
-/// Exports the FMI 2.0 and 3.0 Co-Simulation ABI of the given models (`&'static [ModelEntry]`)
+/// Exports the FMI 2.0 and 3.0 ABI (Co-Simulation, and Model Exchange for the models that
+/// declare it) of the given models (`&'static [ModelEntry]`)
 /// from the crate that invokes it: the one line of a model's FMU library,
 ///
 /// ```ignore
