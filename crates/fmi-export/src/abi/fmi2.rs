@@ -1,4 +1,4 @@
-//! The FMI 2.0 Co-Simulation table: one row per function of `fmi2Functions.h` (see
+//! The FMI 2.0 table (Co-Simulation and Model Exchange): one row per function of `fmi2Functions.h` (see
 //! [`crate::abi`] for the row kinds), and the few bodies only FMI 2 has.
 //!
 //! Allowed modes follow the state tables of FMI 2.0 Co-Simulation (standard §4.2.4) and

@@ -1,4 +1,4 @@
-//! The FMI 3.0 Co-Simulation table: one row per function of `fmi3Functions.h` (see
+//! The FMI 3.0 table (Co-Simulation and Model Exchange): one row per function of `fmi3Functions.h` (see
 //! [`crate::abi`] for the row kinds), and the few bodies only FMI 3 has.
 //!
 //! Allowed modes follow the state machines of FMI 3.0 Co-Simulation (standard §4.2.4 / §2.3)
