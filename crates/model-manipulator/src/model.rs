@@ -1355,8 +1355,8 @@ mod handshake_tests {
     fn run(m: &mut Manipulator, v: &mut Values, steps: usize, offset: [f64; 4], log: &Logger) {
         let h = 1e-3;
         for _ in 0..steps {
-            for k in 0..3 {
-                v.set(vr::THETA_MEAS[k], v.get(vr::THETA[k]) + offset[k]);
+            for ((meas, set), d) in vr::THETA_MEAS.iter().zip(vr::THETA).zip(offset) {
+                v.set(*meas, v.get(set) + d);
             }
             v.set(vr::DELTA_MEAS, v.get(vr::DELTA) + offset[3]);
             m.evaluate(v);
