@@ -55,8 +55,12 @@ pub mod modes {
     pub const S: ModeMask = Mode::StepMode.bit();
     /// Terminated (also the standard's `error` state).
     pub const T: ModeMask = Mode::Terminated.bit();
+    /// Event Mode (Model Exchange).
+    pub const E: ModeMask = Mode::EventMode.bit();
+    /// Continuous-Time Mode (Model Exchange).
+    pub const C: ModeMask = Mode::ContinuousTimeMode.bit();
     /// Every mode except Fatal.
-    pub const ANY: ModeMask = I | N | S | T;
+    pub const ANY: ModeMask = I | N | S | T | E | C;
     /// No mode: a function whose precondition never holds here (always an illegal call).
     pub const NEVER: ModeMask = 0;
 }
@@ -258,7 +262,8 @@ macro_rules! __fmi_export_fn {
     };
 }
 
-/// Exports the FMI 2.0 and 3.0 Co-Simulation ABI of the given models (`&'static [ModelEntry]`)
+/// Exports the FMI 2.0 and 3.0 ABI (Co-Simulation, and Model Exchange for the models that
+/// declare it) of the given models (`&'static [ModelEntry]`)
 /// from the crate that invokes it: the one line of a model's FMU library,
 ///
 /// ```ignore
