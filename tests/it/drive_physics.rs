@@ -371,7 +371,10 @@ fn in_position(d: &mut Instance) -> bool {
 #[test]
 fn in_position_holds_within_the_paper_s_joint_error_once_settled() {
     let linear = [(vr::AXIS_KIND.vr(), 1)];
-    for (ints, window) in [(&[][..], std::f64::consts::PI / 1800.0), (&linear[..], 1e-5)] {
+    for (ints, window) in [
+        (&[][..], std::f64::consts::PI / 1800.0),
+        (&linear[..], 1e-5),
+    ] {
         let mut d = drive(&[], ints);
         assert!(in_position(&mut d), "at rest on the setpoint");
         set(&mut d, vr::POSITION_REF.vr(), 1.5 * window);
@@ -385,7 +388,10 @@ fn in_position_holds_within_the_paper_s_joint_error_once_settled() {
             seen_moving_inside |= error <= window && !inside;
         });
         assert!(in_position(&mut d), "settled");
-        assert!(seen_moving_inside, "passing the window too fast is not in position");
+        assert!(
+            seen_moving_inside,
+            "passing the window too fast is not in position"
+        );
     }
     // An explicit window replaces the default.
     let mut d = drive(&[(vr::IN_POSITION_WINDOW.vr(), 1e-3)], &[]);

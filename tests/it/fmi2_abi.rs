@@ -583,7 +583,8 @@ fn input_derivatives_extrapolate_the_setpoint_inside_the_next_step_only() {
     }
     let r = vr::POSITION_REF.vr();
     // Each refusal on an instance of its own (an Error ends the instance's simulation).
-    let refusals: [(&[u32], &[i32], &[f64], &str); 5] = [
+    type Refusal<'a> = (&'a [u32], &'a [i32], &'a [f64], &'a str);
+    let refusals: [Refusal; 5] = [
         (
             &[vr::LOAD_TORQUE.vr()],
             &[1],
