@@ -76,6 +76,7 @@ pub trait Model: Send {
             "the model takes no derivative of order {order} of value reference {input}"
         )))
     }
+
     // ---- Model Exchange (only called on instances of models that declare
     // [`ModelInfo::model_exchange`]). The continuous states, their derivatives and the event
     // indicators are variables of the table ([`ModelExchange`]): the layer gets and sets them
