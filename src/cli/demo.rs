@@ -55,6 +55,11 @@ pub struct DemoArgs {
     /// 10 µm: one count is Δθ, Δδ) or ideal.
     #[arg(long, value_enum, default_value_t = Scenario::Default)]
     pub scenario: Scenario,
+    /// Hold the drives' setpoints over each communication step: the master passes no output
+    /// derivatives of the manipulator on as input derivatives of the drives (FMI 2; FMI 3 has
+    /// none and always holds).
+    #[arg(long)]
+    pub no_input_derivatives: bool,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
@@ -108,12 +113,17 @@ fn demo(args: &DemoArgs) -> Result<(), SystemError> {
         );
     }
     println!(
-        "co-simulating {} + 4 x {}: trajectory I at phi = 0, one cycle per method, step {} s, {} coupling, {} drives",
+        "co-simulating {} + 4 x {}: trajectory I at phi = 0, one cycle per method, step {} s, {} coupling, {} drives, setpoints {}",
         fmus.manipulator.display(),
         fmus.drive.display(),
         args.step,
         args.coupling,
         args.scenario,
+        if args.no_input_derivatives || args.fmi == 3 {
+            "held over the step"
+        } else {
+            "interpolated (FMI 2 input derivatives)"
+        },
     );
 
     // Unpacking the FMUs and loading their libraries is set-up, not simulation: done before the
@@ -129,6 +139,7 @@ fn demo(args: &DemoArgs) -> Result<(), SystemError> {
             step: args.step,
             output_interval: args.output_interval,
             threads,
+            input_derivatives: !args.no_input_derivatives,
             ..RobotOptions::with_scenario(method, args.scenario)
         };
         let mut progress: Option<ProgressBar> = None;

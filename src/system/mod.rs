@@ -63,6 +63,7 @@ pub fn run(
         record: robot::recorded(),
         record_every: options.record_every(),
         threads: options.threads,
+        no_input_derivatives: !options.input_derivatives,
         ..MasterOptions::default()
     };
     let result = simulate_system(&system, cache, &master, progress)?;

@@ -204,11 +204,16 @@ pub struct RobotOptions {
     pub output_interval: f64,
     /// Threads of the master ([`MasterOptions::threads`](crate::harness::master::MasterOptions)).
     pub threads: usize,
+    /// The master passes the manipulator's output derivatives on to the drives' setpoints (FMI 2
+    /// input derivatives: the setpoints are interpolated inside the step); `false` holds them
+    /// ([`MasterOptions::no_input_derivatives`](crate::harness::master::MasterOptions)).
+    pub input_derivatives: bool,
 }
 
 impl RobotOptions {
     /// The demo's settings: 1 ms step, nonlinear worst case on, drives at
-    /// [`DRIVE_INTERNAL_STEP`], every step recorded, one thread, the default scenario.
+    /// [`DRIVE_INTERNAL_STEP`], every step recorded, one thread, the default scenario, input
+    /// derivatives on.
     pub fn new(method: Method) -> Self {
         Self {
             method,
@@ -218,6 +223,7 @@ impl RobotOptions {
             drive_step: DRIVE_INTERNAL_STEP,
             output_interval: 0.0,
             threads: 1,
+            input_derivatives: true,
         }
     }
 

@@ -238,6 +238,13 @@ fn write_capabilities(w: &mut Writer<Vec<u8>>, info: &ModelInfo, fmi2: bool) -> 
         }
         element(w, "ModelExchange", &attrs)?;
     }
+    let max_output_order = info
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .map(|v| v.output_derivative_order)
+        .max()
+        .unwrap_or(0);
     let mut attrs: Attrs = vec![("modelIdentifier", info.model_identifier.into())];
     if fmi2 {
         attrs.extend([
@@ -245,13 +252,17 @@ fn write_capabilities(w: &mut Writer<Vec<u8>>, info: &ModelInfo, fmi2: bool) -> 
             ("canHandleVariableCommunicationStepSize", t()),
             (
                 "canInterpolateInputs",
-                if info.variables.iter().any(|v| v.input_derivative_order > 0) {
+                if info
+                    .variables
+                    .iter()
+                    .any(|v| v.causality == Causality::Input && v.input_derivative_order > 0)
+                {
                     t()
                 } else {
                     f()
                 },
             ),
-            ("maxOutputDerivativeOrder", "0".into()),
+            ("maxOutputDerivativeOrder", max_output_order.to_string()),
             ("canRunAsynchronuously", f()),
             ("canBeInstantiatedOnlyOncePerProcess", f()),
             ("canNotUseMemoryManagementFunctions", t()),
@@ -268,7 +279,7 @@ fn write_capabilities(w: &mut Writer<Vec<u8>>, info: &ModelInfo, fmi2: bool) -> 
             ("providesDirectionalDerivatives", t()),
             ("providesAdjointDerivatives", t()),
             ("canHandleVariableCommunicationStepSize", t()),
-            ("maxOutputDerivativeOrder", "0".into()),
+            ("maxOutputDerivativeOrder", max_output_order.to_string()),
             ("hasEventMode", f()),
             ("providesIntermediateUpdate", f()),
             ("canReturnEarlyAfterIntermediateUpdate", f()),
@@ -453,8 +464,38 @@ fn write_variable_fmi2(w: &mut Writer<Vec<u8>>, v: &Variable, state: Attrs) -> i
             };
             let mut attrs = type_attrs(v, true);
             attrs.extend(state);
-            element(w, name, &attrs)
+            element(w, name, &attrs)?;
+            write_derivative_annotation(w, v)
         })?;
+    Ok(())
+}
+
+/// Tool name of the per-variable annotations this layer writes.
+pub const ANNOTATION_TOOL: &str = "org.prrr";
+
+/// FMI 2 declares input and output derivatives for the whole FMU only
+/// (`canInterpolateInputs`, `maxOutputDerivativeOrder`); a master that must not ask a variable
+/// for an order it lacks learns the variable's own order from
+/// `<Annotations><Tool name="org.prrr"><Derivatives order="n"/></Tool></Annotations>`: for an
+/// input the highest order `fmi2SetRealInputDerivatives` takes, for an output the highest
+/// `fmi2GetRealOutputDerivatives` gives.
+fn write_derivative_annotation(w: &mut Writer<Vec<u8>>, v: &Variable) -> io::Result<()> {
+    let order = match v.causality {
+        Causality::Input => v.input_derivative_order,
+        Causality::Output => v.output_derivative_order,
+        _ => 0,
+    };
+    if order == 0 {
+        return Ok(());
+    }
+    w.create_element("Annotations").write_inner_content(|w| {
+        w.create_element("Tool")
+            .with_attribute(("name", ANNOTATION_TOOL))
+            .write_inner_content(|w| {
+                element(w, "Derivatives", &vec![("order", order.to_string())])
+            })?;
+        Ok(())
+    })?;
     Ok(())
 }
 

@@ -661,6 +661,75 @@ impl Instance {
         Status::Ok
     }
 
+    /// The `orders[k]`-th time derivatives of the Float64 outputs `vrs[k]` at the current
+    /// communication point into `out` (FMI 2 `fmi2GetRealOutputDerivatives`, FMI 3
+    /// `fmi3GetOutputDerivatives`). Checks every item first (an output declaring that order,
+    /// [`Variable::output_derivative_order`]); a derivative the model cannot give
+    /// ([`Model::output_derivative`] `None`) fails with Error naming it.
+    pub fn get_output_derivatives(
+        &mut self,
+        function: &str,
+        vrs: &[ValueRef],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Status {
+        if vrs.len() != out.len() {
+            return self.fail(
+                Status::Error,
+                &format!(
+                    "{function}: {} values for {} scalar value references",
+                    out.len(),
+                    vrs.len()
+                ),
+            );
+        }
+        let prepared: &'static Prepared = self.prepared;
+        for (&vr, &order) in vrs.iter().zip(orders) {
+            let Some(v) = prepared.variable(vr) else {
+                return self.fail(
+                    Status::Error,
+                    &format!("{function}: no variable has value reference {vr}"),
+                );
+            };
+            let max = i32::from(v.output_derivative_order);
+            if v.causality != Causality::Output || order < 1 || order > max {
+                return self.fail(
+                    Status::Error,
+                    &format!(
+                        "{function}: `{}` provides output derivatives of order 1..={max} only, \
+                         not {order} (maxOutputDerivativeOrder covers the outputs that declare them)",
+                        v.name
+                    ),
+                );
+            }
+        }
+        if let Err(s) = self.refresh(function) {
+            return s;
+        }
+        self.model
+            .complete_outputs(&mut self.values, Some(vrs), &self.log);
+        for ((&vr, &order), o) in vrs.iter().zip(orders).zip(out.iter_mut()) {
+            match self.model.output_derivative(&self.values, vr, order) {
+                Some(x) if x.is_finite() => *o = x,
+                other => {
+                    let name = prepared.variable(vr).map_or("?", |v| v.name);
+                    return self.fail(
+                        Status::Error,
+                        &format!(
+                            "{function}: the model gives no derivative of order {order} of `{name}` \
+                             now{}",
+                            match other {
+                                Some(x) => format!(" ({x} is not finite)"),
+                                None => String::new(),
+                            }
+                        ),
+                    );
+                }
+            }
+        }
+        Status::Ok
+    }
+
     /// One communication step from `t` to `t + h`.
     pub fn do_step(&mut self, function: &str, t: f64, h: f64) -> Status {
         let now = self.values.time();

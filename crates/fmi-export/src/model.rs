@@ -77,6 +77,15 @@ pub trait Model: Send {
         )))
     }
 
+    /// The `order`-th time derivative of the Float64 output `output` at the current
+    /// communication point (FMI 2 `fmi2GetRealOutputDerivatives`, FMI 3
+    /// `fmi3GetOutputDerivatives`). The layer has checked that the output declares that order
+    /// ([`Variable::output_derivative_order`]) and brought the outputs up to date; `None` (the
+    /// default) fails the call with Error naming the function and the variable.
+    fn output_derivative(&self, _values: &Values, _output: ValueRef, _order: i32) -> Option<f64> {
+        None
+    }
+
     // ---- Model Exchange (only called on instances of models that declare
     // [`ModelInfo::model_exchange`]). The continuous states, their derivatives and the event
     // indicators are variables of the table ([`ModelExchange`]): the layer gets and sets them

@@ -108,6 +108,11 @@ pub struct Variable {
     /// [`Model::set_input_derivative`](crate::Model::set_input_derivative) (FMI 2
     /// `fmi2SetRealInputDerivatives`); 0 = none. Any non-zero makes `canInterpolateInputs` true.
     pub input_derivative_order: u8,
+    /// For Float64 outputs: the highest order of time derivative the model provides through
+    /// [`Model::output_derivative`](crate::Model::output_derivative) (FMI 2
+    /// `fmi2GetRealOutputDerivatives`, FMI 3 `fmi3GetOutputDerivatives`); 0 = none. The largest
+    /// over the outputs is the description's `maxOutputDerivativeOrder`.
+    pub output_derivative_order: u8,
 }
 
 impl Variable {
@@ -154,6 +159,7 @@ pub const TIME: Variable = Variable {
     description: "Simulation time",
     depends_on: &[],
     input_derivative_order: 0,
+    output_derivative_order: 0,
 };
 
 /// Why a variable table is not a legal FMI interface.
@@ -221,6 +227,14 @@ pub fn check_table(model: &'static str, vars: &[Variable]) -> Result<(), TableEr
         }
         if !v.depends_on.is_empty() && v.causality != Causality::Output {
             return fail(format!("`{}`: only outputs declare dependencies", v.name));
+        }
+        if v.output_derivative_order > 0
+            && (v.causality != Causality::Output || v.ty != VarType::Float64)
+        {
+            return fail(format!(
+                "`{}`: only Float64 outputs provide output derivatives",
+                v.name
+            ));
         }
         for d in v.depends_on {
             if !vars
@@ -453,6 +467,7 @@ impl<T: Scalar> Decl<T> {
                 description,
                 depends_on: &[],
                 input_derivative_order: 0,
+                output_derivative_order: 0,
             },
             ty: PhantomData,
         }
@@ -480,6 +495,13 @@ impl<T: Scalar> Decl<T> {
     /// [`Variable::input_derivative_order`]).
     pub const fn interpolated(mut self, order: u8) -> Self {
         self.var.input_derivative_order = order;
+        self
+    }
+
+    /// An output whose time derivatives up to `order` the model provides (see
+    /// [`Variable::output_derivative_order`]).
+    pub const fn with_derivatives(mut self, order: u8) -> Self {
+        self.var.output_derivative_order = order;
         self
     }
 

@@ -60,6 +60,16 @@ pub(crate) trait Backend: Send {
         sensitivity: &mut [f64],
     ) -> Result<()>;
 
+    /// FMI 2 `fmi2GetRealOutputDerivatives` (slices of one length, checked by the caller).
+    fn get_output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Result<()>;
+    /// FMI 2 `fmi2SetRealInputDerivatives` (slices of one length, checked by the caller).
+    fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Result<()>;
+
     fn sink(&self) -> &Arc<LogSink>;
 }
 

@@ -34,6 +34,8 @@ pub(crate) struct Own {
     do_step: Function<FnOf<sys::fmi2DoStepTYPE>>,
     get_real_status: Function<Option<FnOf<sys::fmi2GetRealStatusTYPE>>>,
     get_boolean_status: Function<Option<FnOf<sys::fmi2GetBooleanStatusTYPE>>>,
+    get_output_derivatives: Function<Option<FnOf<sys::fmi2GetRealOutputDerivativesTYPE>>>,
+    set_input_derivatives: Function<Option<FnOf<sys::fmi2SetRealInputDerivativesTYPE>>>,
 }
 
 /// The `file://` URI of a directory, percent-encoded as FMI 2 requires.
@@ -95,6 +97,8 @@ impl Version for Fmi2 {
             do_step: function!(required, l, sys, fmi2DoStep),
             get_real_status: function!(optional, l, sys, fmi2GetRealStatus),
             get_boolean_status: function!(optional, l, sys, fmi2GetBooleanStatus),
+            get_output_derivatives: function!(optional, l, sys, fmi2GetRealOutputDerivatives),
+            set_input_derivatives: function!(optional, l, sys, fmi2SetRealInputDerivatives),
         };
         let common = common_functions!(l, sys, fmi2, FMUstate, DeSerialize, Real, Integer);
         Ok((common, own))
@@ -149,6 +153,39 @@ impl Version for Fmi2 {
             Ok(status) if status.is_success() => Some(StepOutcome::Completed),
             Ok(Status::Discard) => terminated(s),
             _ => None,
+        })
+    }
+
+    fn get_output_derivatives(
+        s: &mut Session<Self>,
+        vrs: &[u32],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Result<()> {
+        let f = s.api().own.get_output_derivatives.need()?;
+        // SAFETY: live component of `f`'s library; the three slices have one length (checked
+        // by `FmuInstance`), which is passed as nvr.
+        s.call(f.name, |c| unsafe {
+            (f.f)(
+                c,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        })
+    }
+
+    fn set_input_derivatives(
+        s: &mut Session<Self>,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Result<()> {
+        let f = s.api().own.set_input_derivatives.need()?;
+        // SAFETY: as above.
+        s.call(f.name, |c| unsafe {
+            (f.f)(c, vrs.as_ptr(), vrs.len(), orders.as_ptr(), values.as_ptr())
         })
     }
 

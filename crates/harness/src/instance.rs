@@ -337,6 +337,45 @@ impl FmuInstance {
         self.backend
             .directional_derivative(unknowns, knowns, seed, sensitivity)
     }
+
+    /// FMI 2 `fmi2GetRealOutputDerivatives`: the `orders[k]`-th time derivative of the output
+    /// `vrs[k]` at the current communication point (needs `maxOutputDerivativeOrder` ≥ every
+    /// order).
+    pub fn get_output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Result<()> {
+        check_lengths("get_output_derivatives orders", vrs.len(), orders.len())?;
+        check_lengths("get_output_derivatives", vrs.len(), out.len())?;
+        let max = self.capabilities().max_output_derivative_order;
+        self.require(
+            orders.iter().all(|&k| k >= 1 && k as u32 <= max),
+            "get_output_derivatives",
+            "an order is beyond maxOutputDerivativeOrder",
+        )?;
+        self.backend.get_output_derivatives(vrs, orders, out)
+    }
+
+    /// FMI 2 `fmi2SetRealInputDerivatives`: the `orders[k]`-th time derivative of the input
+    /// `vrs[k]` for the next `doStep` (needs `canInterpolateInputs`).
+    pub fn set_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Result<()> {
+        check_lengths("set_input_derivatives orders", vrs.len(), orders.len())?;
+        check_lengths("set_input_derivatives", vrs.len(), values.len())?;
+        let declared = self.capabilities().can_interpolate_inputs;
+        self.require(
+            declared,
+            "set_input_derivatives",
+            "canInterpolateInputs is not declared",
+        )?;
+        self.backend.set_input_derivatives(vrs, orders, values)
+    }
 }
 
 impl Drop for FmuInstance {

@@ -402,6 +402,30 @@ pub(crate) trait Version: Sized + Send + Sync + 'static {
         vr: u32,
         value: &Value,
     ) -> Result<()>;
+    /// `fmi2GetRealOutputDerivatives`; versions without it refuse.
+    fn get_output_derivatives(
+        _s: &mut Session<Self>,
+        _vrs: &[u32],
+        _orders: &[i32],
+        _out: &mut [f64],
+    ) -> Result<()> {
+        Err(HarnessError::NotSupported {
+            function: "get_output_derivatives",
+            reason: "only FMI 2 output derivatives are imported",
+        })
+    }
+    /// `fmi2SetRealInputDerivatives`; FMI 3 has no input derivatives.
+    fn set_input_derivatives(
+        _s: &mut Session<Self>,
+        _vrs: &[u32],
+        _orders: &[i32],
+        _values: &[f64],
+    ) -> Result<()> {
+        Err(HarnessError::NotSupported {
+            function: "set_input_derivatives",
+            reason: "FMI 3 Co-Simulation has no input derivatives",
+        })
+    }
 }
 
 /// Start, stop and tolerance of the experiment (`setup_experiment`).
@@ -648,6 +672,19 @@ impl<V: Version> Drop for Session<V> {
 }
 
 impl<V: Version> Backend for Session<V> {
+    fn get_output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Result<()> {
+        V::get_output_derivatives(self, vrs, orders, out)
+    }
+
+    fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Result<()> {
+        V::set_input_derivatives(self, vrs, orders, values)
+    }
+
     fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<()> {
         let owned = categories
             .iter()

@@ -25,11 +25,12 @@ use super::motion::TrapezoidalMove;
 use super::timeline::{MotionLimits, Timeline};
 use super::variables::{vr, MAX_CORNERS, VARIABLES};
 
-/// Version of the manipulator's state bytes: 6 with the physical pose, the in-position
+/// Version of the manipulator's state bytes: 7 with the joint accelerations (output
+/// derivatives of order 2); 6 with the physical pose, the in-position
 /// handshake and follow mode's accelerations (issue 16); 5 held Model Exchange's latched
 /// discrete outputs; 4 followed the `persistent!` declarations below; 3 wrote the warning
 /// flags last.
-const STATE_VERSION: u8 = 6;
+const STATE_VERSION: u8 = 7;
 
 /// A δ switch in progress (follow mode): a trapezoidal move from `from` to `to` starting at `start`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -488,6 +489,9 @@ pub struct Manipulator {
     optimisations: usize,
     /// Model Exchange: the discrete outputs until the next event ([`model_exchange`]).
     latched: Option<model_exchange::Latched>,
+    /// (θ̈1..3, δ̈) of the commanded motion at the last update: the output derivatives of order
+    /// 2 of theta1..3 and delta and of order 1 of their rates (0 while unreachable or singular).
+    joint_acceleration: [f64; 4],
 }
 
 impl Manipulator {
@@ -588,7 +592,7 @@ impl Manipulator {
         v.set(vr::SWITCHING, cmd.switching);
         v.set(vr::WAIT_TIME, self.handshake.wait_time());
         v.set(vr::WAITING, self.handshake.waiting());
-        let loads = robot_loads(c, &cmd);
+        let (loads, theta_acceleration) = robot_loads(c, &cmd);
         for (r, x) in vr::TAU.iter().zip(loads) {
             v.set(*r, x);
         }
@@ -624,6 +628,12 @@ impl Manipulator {
                 }
                 v.set(vr::DELTA_DOT, cmd.delta_rate);
                 v.set(vr::REACHABLE, true);
+                // Without the rotary accelerations (a singularity) none is given: δ̈ alone would
+                // not be the motion the rates describe.
+                self.joint_acceleration = match theta_acceleration {
+                    Some([a1, a2, a3]) => [a1, a2, a3, cmd.delta_acceleration],
+                    None => [0.0; 4],
+                };
                 self.held = Some(held);
             }
             Err(e) => {
@@ -642,6 +652,7 @@ impl Manipulator {
                 }
                 v.set(vr::DELTA_DOT, 0.0);
                 v.set(vr::REACHABLE, false);
+                self.joint_acceleration = [0.0; 4];
             }
         }
         write_actual(&mut self.measured, v, c, pose);
@@ -773,8 +784,9 @@ fn write_physical(physical: &mut Measured, v: &mut Values, c: &Config) {
 
 /// The actuator efforts of the commanded motion (rigid-body inverse dynamics,
 /// [`prrr_kinematics::dynamics`]): τ1..3 [N·m] and f_δ [N]; zero where the motion has none (a
-/// pose out of reach, a type-I or type-II singularity).
-fn robot_loads(c: &Config, cmd: &Command) -> [f64; 4] {
+/// pose out of reach, a type-I or type-II singularity); with the joint accelerations θ̈1..3 of
+/// the motion where they are finite.
+fn robot_loads(c: &Config, cmd: &Command) -> ([f64; 4], Option<[f64; 3]>) {
     let motion = Motion {
         pose: cmd.pose,
         velocity: cmd.velocity,
@@ -784,10 +796,22 @@ fn robot_loads(c: &Config, cmd: &Command) -> [f64; 4] {
         delta_acceleration: cmd.delta_acceleration,
     };
     match inverse_dynamics(&c.geometry, &c.mass, c.mode, &motion) {
-        Ok(d) if d.torque.iter().chain([&d.force]).all(|x| x.is_finite()) => {
-            [d.torque[0], d.torque[1], d.torque[2], d.force]
+        Ok(d) => {
+            let accelerations = d
+                .theta_acceleration
+                .iter()
+                .all(|x| x.is_finite())
+                .then_some(d.theta_acceleration);
+            if d.torque.iter().chain([&d.force]).all(|x| x.is_finite()) {
+                (
+                    [d.torque[0], d.torque[1], d.torque[2], d.force],
+                    accelerations,
+                )
+            } else {
+                ([0.0; 4], accelerations)
+            }
         }
-        _ => [0.0; 4],
+        Err(_) => ([0.0; 4], None),
     }
 }
 
@@ -995,6 +1019,29 @@ impl Model for Manipulator {
         }
     }
 
+    /// Output derivatives (eq 9 and its time derivative): order 1 of theta1..3 and delta are
+    /// their rates (the `*_dot` outputs), order 2 of them, and order 1 of the rates, the joint
+    /// accelerations of the commanded motion, which the inverse dynamics solves for. In
+    /// trajectory mode both are exact (the motion profile's velocity and acceleration); in follow
+    /// mode they are those of the backward differences of the inputs (the rates over the last
+    /// step, the accelerations the change of those rates, one step old).
+    fn output_derivative(&self, v: &Values, output: ValueRef, order: i32) -> Option<f64> {
+        self.ready.as_ref()?;
+        let joint = |o: ValueRef, of: &[Var<f64>; 4]| of.iter().position(|r| r.vr() == o);
+        let positions = [vr::THETA[0], vr::THETA[1], vr::THETA[2], vr::DELTA];
+        let rates = [
+            vr::THETA_DOT[0],
+            vr::THETA_DOT[1],
+            vr::THETA_DOT[2],
+            vr::DELTA_DOT,
+        ];
+        match (joint(output, &positions), joint(output, &rates), order) {
+            (Some(k), _, 1) => Some(v.get(rates[k])),
+            (Some(k), _, 2) | (_, Some(k), 1) => Some(self.joint_acceleration[k]),
+            _ => None,
+        }
+    }
+
     fn save_state(&self, w: &mut Writer) {
         state::save_versioned(STATE_VERSION, self, w);
     }
@@ -1046,6 +1093,7 @@ persistent!(Manipulator {
     latched,
     physical,
     handshake,
+    joint_acceleration,
     ..
 });
 persistent!(Follow {

@@ -159,14 +159,21 @@ prrr_fmi_export::variables! {
         .unit(&units::M);
     // ---- Outputs.
     @ 20
+    // Output derivatives (fmi2GetRealOutputDerivatives): order 1 = the `*_dot` outputs, order
+    // 2 = the joint accelerations of the commanded motion (Model::output_derivative).
     THETA: [f64; 3] = [
-        angle_out("theta1", "Actuator setpoint theta1 (eq 8), for a drive model"),
+        angle_out("theta1", "Actuator setpoint theta1 (eq 8), for a drive model").with_derivatives(2),
         // δ moves only A1 (eq 6): chains 2 and 3 see the pose alone.
-        angle_out("theta2", "Actuator setpoint theta2").depends_on(POSE),
-        angle_out("theta3", "Actuator setpoint theta3").depends_on(POSE),
+        angle_out("theta2", "Actuator setpoint theta2")
+            .depends_on(POSE)
+            .with_derivatives(2),
+        angle_out("theta3", "Actuator setpoint theta3")
+            .depends_on(POSE)
+            .with_derivatives(2),
     ];
     DELTA: f64 = length_out("delta", "Prismatic actuator setpoint delta (eq 6)")
-        .depends_on(&[vr::DELTA_CMD.vr()]);
+        .depends_on(&[vr::DELTA_CMD.vr()])
+        .with_derivatives(2);
     PSI: [f64; 3] = [
         angle_out("psi1", "Passive elbow angle psi1 (eq 7)"),
         angle_out("psi2", "Passive elbow angle psi2").depends_on(POSE),
@@ -238,13 +245,16 @@ prrr_fmi_export::variables! {
     THETA_DOT: [f64; 3] = [
         Decl::float64("theta1_dot", Output, "Rate of theta1 (velocity feed-forward for a drive)")
             .unit(&units::RAD_PER_S)
-            .depends_on(FOLLOW_INPUTS),
+            .depends_on(FOLLOW_INPUTS)
+            .with_derivatives(1),
         Decl::float64("theta2_dot", Output, "Rate of theta2")
             .unit(&units::RAD_PER_S)
-            .depends_on(FOLLOW_INPUTS),
+            .depends_on(FOLLOW_INPUTS)
+            .with_derivatives(1),
         Decl::float64("theta3_dot", Output, "Rate of theta3")
             .unit(&units::RAD_PER_S)
-            .depends_on(FOLLOW_INPUTS),
+            .depends_on(FOLLOW_INPUTS)
+            .with_derivatives(1),
     ];
     // 0 while the pose is unreachable, which the follow inputs decide at once.
     DELTA_DOT: f64 = Decl::float64(
@@ -253,7 +263,8 @@ prrr_fmi_export::variables! {
         "Rate of delta (0 while the pose is unreachable)",
     )
     .unit(&units::M_PER_S)
-    .depends_on(FOLLOW_INPUTS);
+    .depends_on(FOLLOW_INPUTS)
+    .with_derivatives(1);
     // Without use_measured the actual pose is the desired one: the desired pose counts too.
     X_ACT: f64 = Decl::float64(
         "x_act",

@@ -113,7 +113,7 @@ macro_rules! __fmi2_table {
             fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status
                 => call { [SET] (vr: read[nvr], order: read[nvr], value: read[nvr]) |inst, f| inst.set_input_derivatives(f, vr, order, value) };
             fmi2GetRealOutputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status
-                => refuse { [S | T] "not supported (maxOutputDerivativeOrder = 0)" };
+                => call { [S | T] (vr: read[nvr], order: read[nvr], value: write[nvr]) |inst, f| inst.get_output_derivatives(f, vr, order, fill(value, 0.0)) };
             fmi2DoStep(c: fmi2Component, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> fmi2Status
                 => call { [S] () |inst, f| inst.do_step(f, currentCommunicationPoint, communicationStepSize) };
             // Steps are synchronous, so there is never one to cancel.

@@ -193,7 +193,7 @@ macro_rules! __fmi3_table {
             // Step mode is entered from event mode, which this FMU never uses.
             fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status => call { [NEVER] () |inst, f| Status::Ok };
             fmi3GetOutputDerivatives(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize, orders: *const fmi3Int32, values: *mut fmi3Float64, nValues: usize) -> fmi3Status
-                => refuse { [S | T] "not supported (maxOutputDerivativeOrder = 0)" };
+                => call { [S | T] (valueReferences: read[nValueReferences], orders: read[nValueReferences], values: write[nValues]) |inst, f| inst.get_output_derivatives(f, valueReferences, orders, fill(values, 0.0)) };
             fmi3DoStep(instance: fmi3Instance, currentCommunicationPoint: fmi3Float64, communicationStepSize: fmi3Float64, noSetFMUStatePriorToCurrentPoint: fmi3Boolean, eventHandlingNeeded: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean, earlyReturn: *mut fmi3Boolean, lastSuccessfulTime: *mut fmi3Float64) -> fmi3Status
                 => call { [S] (eventHandlingNeeded: out, terminateSimulation: out, earlyReturn: out, lastSuccessfulTime: out) |inst, f| {
                     let status = inst.do_step(f, currentCommunicationPoint, communicationStepSize);

@@ -32,6 +32,22 @@ pub(crate) struct Links {
     applied: Option<Vec<f64>>,
     /// The components whose outputs feed this one, in system order.
     sources: Vec<usize>,
+    /// Output derivatives published with the outputs: (value reference, order) pairs, each
+    /// with a slot of its own after the component's output slots.
+    derivative_outputs: Vec<u32>,
+    derivative_output_orders: Vec<i32>,
+    derivative_output_slots: Vec<usize>,
+    derivative_buffer: Vec<f64>,
+    /// Input derivatives set before every step (FMI 2 `fmi2SetRealInputDerivatives`), from the
+    /// slots of the source's output derivatives.
+    derivative_inputs: Vec<u32>,
+    derivative_input_orders: Vec<i32>,
+    derivative_input_slots: Vec<usize>,
+    derivative_pending: Vec<f64>,
+    /// Off during initialization (output derivatives are read from step mode on).
+    derivatives_on: bool,
+    /// `fmi2SetRealInputDerivatives` calls made.
+    derivative_sets: u64,
 }
 
 /// Slots per cache-line block (128 bytes: adjacent-line prefetch pairs 64-byte lines).
@@ -69,11 +85,27 @@ impl Links {
         for (&slot, value) in self.output_slots.iter().zip(&self.buffer) {
             bank.store(slot, *value);
         }
+        if self.derivatives_on && !self.derivative_outputs.is_empty() {
+            instance.get_output_derivatives(
+                &self.derivative_outputs,
+                &self.derivative_output_orders,
+                &mut self.derivative_buffer,
+            )?;
+            for (&slot, value) in self
+                .derivative_output_slots
+                .iter()
+                .zip(&self.derivative_buffer)
+            {
+                bank.store(slot, *value);
+            }
+        }
         Ok(())
     }
 
     /// Sets the connected inputs of `instance` from `bank` if any differs from what it has;
     /// returns whether it set them.
+    /// With derivatives on, then sets the input derivatives every time: they hold for the next
+    /// `doStep` only.
     pub fn apply(&mut self, instance: &mut FmuInstance, bank: Bank<'_>) -> Result<bool> {
         if self.inputs.is_empty() {
             return Ok(false);
@@ -81,19 +113,33 @@ impl Links {
         for (value, &slot) in self.pending.iter_mut().zip(&self.input_slots) {
             *value = bank.load(slot);
         }
-        if self
+        let changed = !self
             .applied
             .as_ref()
-            .is_some_and(|a| same_bits(a, &self.pending))
-        {
-            return Ok(false);
+            .is_some_and(|a| same_bits(a, &self.pending));
+        if changed {
+            instance.set_real(&self.inputs, &self.pending)?;
+            match &mut self.applied {
+                Some(applied) => applied.copy_from_slice(&self.pending),
+                None => self.applied = Some(self.pending.clone()),
+            }
         }
-        instance.set_real(&self.inputs, &self.pending)?;
-        match &mut self.applied {
-            Some(applied) => applied.copy_from_slice(&self.pending),
-            None => self.applied = Some(self.pending.clone()),
+        if self.derivatives_on && !self.derivative_inputs.is_empty() {
+            for (value, &slot) in self
+                .derivative_pending
+                .iter_mut()
+                .zip(&self.derivative_input_slots)
+            {
+                *value = bank.load(slot);
+            }
+            instance.set_input_derivatives(
+                &self.derivative_inputs,
+                &self.derivative_input_orders,
+                &self.derivative_pending,
+            )?;
+            self.derivative_sets += 1;
         }
-        Ok(true)
+        Ok(changed)
     }
 }
 
@@ -106,8 +152,13 @@ pub(crate) struct Exchange {
 
 impl Exchange {
     /// The plan for a validated system; `reference(component, variable)` resolves value
-    /// references.
-    pub fn new(system: &System, reference: impl Fn(usize, &str) -> Result<u32>) -> Result<Self> {
+    /// references, `derivatives(connection)` says up to which order a connection passes
+    /// output derivatives on as input derivatives (0: none).
+    pub fn new(
+        system: &System,
+        reference: impl Fn(usize, &str) -> Result<u32>,
+        derivatives: impl Fn(&crate::system::Connection) -> u32,
+    ) -> Result<Self> {
         let mut links: Vec<Links> = (0..system.components.len())
             .map(|_| Links::default())
             .collect();
@@ -135,10 +186,36 @@ impl Exchange {
                     slot_count - 1
                 }
             };
+            let mut derivative_slots = Vec::new();
+            for order in 1..=derivatives(connection) as i32 {
+                let known = source
+                    .derivative_outputs
+                    .iter()
+                    .zip(&source.derivative_output_orders)
+                    .position(|(&vr, &k)| vr == source_vr && k == order);
+                let slot = match known {
+                    Some(i) => source.derivative_output_slots[i],
+                    None => {
+                        source.derivative_outputs.push(source_vr);
+                        source.derivative_output_orders.push(order);
+                        source.derivative_output_slots.push(slot_count);
+                        source.derivative_buffer.push(0.0);
+                        slot_count += 1;
+                        slot_count - 1
+                    }
+                };
+                derivative_slots.push((order, slot));
+            }
             let target = &mut links[to];
             target.inputs.push(target_vr);
             target.input_slots.push(slot);
             target.pending.push(0.0);
+            for (order, slot) in derivative_slots {
+                target.derivative_inputs.push(target_vr);
+                target.derivative_input_orders.push(order);
+                target.derivative_input_slots.push(slot);
+                target.derivative_pending.push(0.0);
+            }
             if !target.sources.contains(&from) {
                 target.sources.push(from);
                 target.sources.sort_unstable();
@@ -149,17 +226,25 @@ impl Exchange {
         let mut lines_per_bank = 0;
         for l in &links {
             first.push(lines_per_bank * LINE);
-            lines_per_bank += l.outputs.len().div_ceil(LINE);
+            lines_per_bank += (l.outputs.len() + l.derivative_outputs.len()).div_ceil(LINE);
         }
         let mut renumbered = vec![0; slot_count];
         for (c, l) in links.iter_mut().enumerate() {
-            for (k, slot) in l.output_slots.iter_mut().enumerate() {
+            let slots = l
+                .output_slots
+                .iter_mut()
+                .chain(l.derivative_output_slots.iter_mut());
+            for (k, slot) in slots.enumerate() {
                 renumbered[*slot] = first[c] + k;
                 *slot = first[c] + k;
             }
         }
         for l in &mut links {
-            for slot in &mut l.input_slots {
+            for slot in l
+                .input_slots
+                .iter_mut()
+                .chain(l.derivative_input_slots.iter_mut())
+            {
                 *slot = renumbered[*slot];
             }
         }
@@ -171,6 +256,33 @@ impl Exchange {
             lines,
             lines_per_bank,
         })
+    }
+
+    /// Starts (or stops) passing derivatives on: the master turns them on once every component
+    /// left initialization mode.
+    pub fn set_derivatives(&mut self, on: bool) {
+        for l in &mut self.links {
+            l.derivatives_on = on;
+        }
+    }
+
+    /// The `fmi2SetRealInputDerivatives` calls made so far, over all components.
+    pub fn derivative_sets(&self) -> u64 {
+        self.links.iter().map(|l| l.derivative_sets).sum()
+    }
+
+    /// The connections that pass derivatives on, as (component, input value reference, order).
+    pub fn derivative_inputs(&self) -> Vec<(usize, u32, i32)> {
+        self.links
+            .iter()
+            .enumerate()
+            .flat_map(|(c, l)| {
+                l.derivative_inputs
+                    .iter()
+                    .zip(&l.derivative_input_orders)
+                    .map(move |(&vr, &k)| (c, vr, k))
+            })
+            .collect()
     }
 
     /// Every component's links and the slots, for the parallel master.

@@ -16,6 +16,7 @@ use crate::model_description::{ScalarVariable, ValueType};
 use crate::simulation::{Experiment, Recorder, Schedule, SimulationResult};
 use crate::system::{Port, System};
 use crate::ModelDescription;
+use prrr_fmi_vocabulary::FmiVersion;
 
 /// How to run a system; `None` takes the system's default experiment.
 #[derive(Debug, Clone, Default)]
@@ -35,6 +36,42 @@ pub struct MasterOptions {
     /// [`super::parallel::CALIBRATION_STEPS`], at most one per component. Gauss–Seidel is serial
     /// by nature and ignores it. The results do not depend on it.
     pub threads: usize,
+    /// Hold every input over the communication step: pass no output derivatives on as input
+    /// derivatives (see [`derivative_order`]), to compare with interpolated inputs.
+    pub no_input_derivatives: bool,
+}
+
+/// Up to which order a connection passes the source's output derivatives on as input
+/// derivatives of the target before each of its steps (FMI 2 `fmi2GetRealOutputDerivatives` →
+/// `fmi2SetRealInputDerivatives`): both FMI 2, continuous Real variables, the source declaring
+/// `maxOutputDerivativeOrder` ≥ 1 and the target `canInterpolateInputs`, and both variables'
+/// own orders ([`ScalarVariable::derivative_order`]; the standard declares no per-variable
+/// order, so a variable without that annotation passes none). 0: the input is held.
+pub fn derivative_order(
+    from: &ModelDescription,
+    output: &str,
+    to: &ModelDescription,
+    input: &str,
+) -> u32 {
+    let (Some(source), Some(target)) = (from.co_simulation.as_ref(), to.co_simulation.as_ref())
+    else {
+        return 0;
+    };
+    let (Some(out), Some(inp)) = (from.variable(output), to.variable(input)) else {
+        return 0;
+    };
+    let continuous_real = |v: &ScalarVariable| {
+        v.value_type == ValueType::Float64
+            && v.variability == crate::model_description::Variability::Continuous
+    };
+    let fmi2 = from.fmi_version == FmiVersion::Fmi2 && to.fmi_version == FmiVersion::Fmi2;
+    if !(fmi2 && target.can_interpolate_inputs && continuous_real(out) && continuous_real(inp)) {
+        return 0;
+    }
+    source
+        .max_output_derivative_order
+        .min(out.derivative_order)
+        .min(inp.derivative_order)
 }
 
 /// FMUs opened once (unpacked, library loaded) and shared by every run that uses them.
@@ -136,9 +173,27 @@ impl Master {
             instances.push(instance);
         }
 
-        let exchange = Exchange::new(system, |i, name| {
-            Ok(fmu_of(i).variable(name)?.value_reference)
-        })?;
+        let component = |name: &str| {
+            system
+                .component_index(name)
+                .expect("the system was validated")
+        };
+        let exchange = Exchange::new(
+            system,
+            |i, name| Ok(fmu_of(i).variable(name)?.value_reference),
+            |connection| {
+                if options.no_input_derivatives {
+                    return 0;
+                }
+                let (from, to) = (&connection.from, &connection.to);
+                derivative_order(
+                    descriptions[component(&from.component)],
+                    &from.variable,
+                    descriptions[component(&to.component)],
+                    &to.variable,
+                )
+            },
+        )?;
         let (recorders, columns) = recorders(system, &descriptions, &options.record)?;
 
         let mut master = Self {
@@ -172,8 +227,23 @@ impl Master {
         for instance in &mut self.instances {
             instance.exit_initialization_mode()?;
         }
+        // Output derivatives can be read from step mode on: the first step interpolates too.
+        self.exchange.set_derivatives(true);
         self.exchange.transfer_all(&mut self.instances)?;
         Ok(())
+    }
+
+    /// The input derivatives passed on before each step (see [`derivative_order`]), as
+    /// (component, input value reference, order), and the `fmi2SetRealInputDerivatives` calls
+    /// made so far.
+    pub fn input_derivatives(&self) -> (Vec<(String, u32, i32)>, u64) {
+        let inputs = self
+            .exchange
+            .derivative_inputs()
+            .into_iter()
+            .map(|(c, vr, k)| (self.names[c].clone(), vr, k))
+            .collect();
+        (inputs, self.exchange.derivative_sets())
     }
 
     /// The current communication point.

@@ -54,6 +54,9 @@ pub struct CoSimulation {
     pub can_be_instantiated_only_once_per_process: bool,
     /// FMI 3 only (`false` for FMI 2).
     pub has_event_mode: bool,
+    /// FMI 2 only (`false` for FMI 3, which has no input derivatives).
+    pub can_interpolate_inputs: bool,
+    pub max_output_derivative_order: u32,
 }
 
 /// `<DefaultExperiment>`: every attribute is optional.
@@ -269,6 +272,11 @@ pub struct ScalarVariable {
     pub description: Option<String>,
     /// FMI 3 array variables (with `<Dimension>`) are listed but not read or written.
     pub is_array: bool,
+    /// FMI 2, from the annotation `<Tool name="org.prrr"><Derivatives order="n"/>` (0 without
+    /// it): for an input the highest order of `fmi2SetRealInputDerivatives` it takes, for an
+    /// output the highest of `fmi2GetRealOutputDerivatives` it gives. The standard declares
+    /// both for the whole FMU only.
+    pub derivative_order: u32,
 }
 
 impl ModelDescription {

@@ -166,6 +166,7 @@ pub fn variable(
         declared_type,
         description: optional_string(outer, "description"),
         is_array: false,
+        derivative_order: derivative_order(outer)?,
     })
 }
 
@@ -324,7 +325,38 @@ pub fn co_simulation(root: &Element, names: &CapabilityNames) -> Parsed<Option<C
             false,
         )?,
         has_event_mode: bool_or(cs, "hasEventMode", false)?,
+        can_interpolate_inputs: bool_or(cs, "canInterpolateInputs", false)?,
+        max_output_derivative_order: u32_or(cs, "maxOutputDerivativeOrder", 0)?,
     }))
+}
+
+/// An `xs:unsignedInt` attribute, `default` when absent.
+fn u32_or(element: &Element, attribute: &str, default: u32) -> Parsed<u32> {
+    match element.attribute(attribute) {
+        None => Ok(default),
+        Some(text) => text.trim().parse().map_err(|_| {
+            invalid(
+                element,
+                format!("attribute {attribute}: {text:?} is not an unsigned integer"),
+            )
+        }),
+    }
+}
+
+/// The variable's derivative order from `<Annotations><Tool name="org.prrr"><Derivatives
+/// order="n"/>` ([`ScalarVariable::derivative_order`]); 0 without it.
+fn derivative_order(outer: &Element) -> Parsed<u32> {
+    let Some(annotations) = outer.child("Annotations") else {
+        return Ok(0);
+    };
+    for tool in annotations.children_named("Tool") {
+        if tool.attribute("name") == Some("org.prrr") {
+            if let Some(d) = tool.child("Derivatives") {
+                return u32_or(d, "order", 0);
+            }
+        }
+    }
+    Ok(0)
 }
 
 /// Rejects two variables with one name (value references may be shared: FMI 2 aliases).
