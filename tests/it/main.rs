@@ -41,6 +41,7 @@ mod model_exchange_importers;
 mod model_exchange_states;
 mod nonlinear_reference;
 mod one_model_per_binary;
+mod output_derivatives;
 mod paper_tables;
 mod pattern_brute_force;
 mod planning;

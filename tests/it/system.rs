@@ -595,3 +595,66 @@ fn jacobi_on_several_threads_equals_the_serial_run_bit_for_bit() {
         assert!(parallel.terminated_at.is_none());
     }
 }
+
+/// The master passes the manipulator's output derivatives on to the drives (FMI 2): each drive's
+/// `position_ref` gets orders 1 and 2, its `velocity_ff` order 1, before every step; with them
+/// the setpoints are interpolated inside the step and δ's following error during a switch is
+/// smaller than with the setpoints held (`no_input_derivatives`), in the same system.
+#[test]
+fn input_derivatives_reach_the_drives_and_shrink_the_delta_following_error() {
+    use prrr::harness::master::Master;
+    let mut cache = FmuCache::new();
+    let options = RobotOptions::new(Method::Gain);
+    let system = robot_system(fmus(), &mut cache, &options).unwrap();
+    let short = MasterOptions {
+        stop: Some(0.05),
+        ..MasterOptions::default()
+    };
+    let mut master = Master::new(&system, &mut cache, &short).unwrap();
+    let (inputs, sets) = master.input_derivatives();
+    assert_eq!(inputs.len(), 4 * 3, "{inputs:?}");
+    for joint in JOINTS {
+        let of: Vec<i32> = inputs
+            .iter()
+            .filter(|(c, _, _)| c == joint.drive)
+            .map(|&(_, _, k)| k)
+            .collect();
+        assert_eq!(of, [1, 2, 1], "{}: {inputs:?}", joint.drive);
+    }
+    assert_eq!(sets, 4, "one call per drive after initialization");
+    for _ in 0..10 {
+        master.step().unwrap();
+    }
+    assert_eq!(master.input_derivatives().1, 4 * 11);
+    let held = MasterOptions {
+        no_input_derivatives: true,
+        ..MasterOptions::default()
+    };
+    let none = Master::new(&system, &mut cache, &held).unwrap();
+    assert_eq!(none.input_derivatives(), (vec![], 0));
+
+    let mut delta_error = |no_input_derivatives: bool| {
+        let master = MasterOptions {
+            record: recorded(),
+            no_input_derivatives,
+            ..MasterOptions::default()
+        };
+        let r = simulate_system(&system, &mut cache, &master, |_, _| {}).unwrap();
+        let fe = column(&r, &format!("{}.following_error", JOINTS[3].drive));
+        let switching = column(&r, "manipulator.switching");
+        let during: Vec<f64> = fe
+            .iter()
+            .zip(&switching)
+            .filter(|(_, &s)| s != 0.0)
+            .map(|(&e, _)| e)
+            .collect();
+        assert!(!during.is_empty(), "the gamma pattern switches delta");
+        max_abs(&during)
+    };
+    let (interpolated, held) = (delta_error(false), delta_error(true));
+    eprintln!("delta's largest following error during switches: {interpolated:e} m interpolated, {held:e} m held");
+    assert!(
+        interpolated < 0.8 * held,
+        "interpolated {interpolated:e} m vs held {held:e} m"
+    );
+}
