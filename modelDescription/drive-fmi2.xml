@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="prrr drive: position-controlled servo axis" guid="9f3f55f96a58568a289f0935aaf2c201" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="prrr drive: position-controlled servo axis" guid="d8d0f0756382be12184d143cd05ed082" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="prrr_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -21,25 +21,23 @@
     <Category name="logCalls" description="Every FMI function call (verbose)"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="2.0" stepSize="0.001"/>
+  <VendorAnnotations>
+    <Tool name="org.prrr">
+      <Derivatives>
+        <Variable name="position_ref" order="2"/>
+        <Variable name="velocity_ff" order="2"/>
+      </Derivatives>
+    </Tool>
+  </VendorAnnotations>
   <ModelVariables>
     <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
       <Real unit="s"/>
     </ScalarVariable>
     <ScalarVariable name="position_ref" valueReference="1" description="Commanded position [rad | m]; |position_ref| &lt;= 1e10, beyond any encoder&apos;s Int32 count" causality="input" variability="continuous">
       <Real min="-10000000000.0" max="10000000000.0" start="0.0"/>
-      <Annotations>
-        <Tool name="org.prrr">
-          <Derivatives order="2"/>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <ScalarVariable name="velocity_ff" valueReference="2" description="Velocity feed-forward [rad/s | m/s]; |velocity_ff| &lt;= 1e10" causality="input" variability="continuous">
       <Real min="-10000000000.0" max="10000000000.0" start="0.0"/>
-      <Annotations>
-        <Tool name="org.prrr">
-          <Derivatives order="2"/>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <ScalarVariable name="position_meas" valueReference="10" description="Encoder position (quantised) [rad | m]" causality="output" variability="continuous">
       <Real/>

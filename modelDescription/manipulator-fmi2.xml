@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="prrr manipulator: redundant 3(P)RRR with switching patterns" guid="fdf10f8b230fa9ffaee637c0600781a1" description="Kinematically redundant planar 3(P)RRR parallel manipulator: inverse and forward kinematics, Jacobians, kappa/eta/gamma, eq 14 pose-error bounds and optimised switching patterns of the prismatic actuator" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="prrr manipulator: redundant 3(P)RRR with switching patterns" guid="d7199f4112f32392fa3da6c4244d1373" description="Kinematically redundant planar 3(P)RRR parallel manipulator: inverse and forward kinematics, Jacobians, kappa/eta/gamma, eq 14 pose-error bounds and optimised switching patterns of the prismatic actuator" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="prrr_manipulator" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="prrr_manipulator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -53,6 +53,20 @@
     <Category name="logCalls" description="Every FMI function call (verbose)"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="19.85" stepSize="0.001"/>
+  <VendorAnnotations>
+    <Tool name="org.prrr">
+      <Derivatives>
+        <Variable name="theta1" order="2"/>
+        <Variable name="theta2" order="2"/>
+        <Variable name="theta3" order="2"/>
+        <Variable name="delta" order="2"/>
+        <Variable name="theta1_dot" order="1"/>
+        <Variable name="theta2_dot" order="1"/>
+        <Variable name="theta3_dot" order="1"/>
+        <Variable name="delta_dot" order="1"/>
+      </Derivatives>
+    </Tool>
+  </VendorAnnotations>
   <ModelVariables>
     <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
       <Real unit="s"/>
@@ -92,35 +106,15 @@
     </ScalarVariable>
     <ScalarVariable name="theta1" valueReference="20" description="Actuator setpoint theta1 (eq 8), for a drive model" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
-      <Annotations>
-        <Tool name="org.prrr">
-          <Derivatives order="2"/>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <ScalarVariable name="theta2" valueReference="21" description="Actuator setpoint theta2" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
-      <Annotations>
-        <Tool name="org.prrr">
-          <Derivatives order="2"/>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <ScalarVariable name="theta3" valueReference="22" description="Actuator setpoint theta3" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
-      <Annotations>
-        <Tool name="org.prrr">
-          <Derivatives order="2"/>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <ScalarVariable name="delta" valueReference="23" description="Prismatic actuator setpoint delta (eq 6)" causality="output" variability="continuous">
       <Real unit="m" displayUnit="mm"/>
-      <Annotations>
-        <Tool name="org.prrr">
-          <Derivatives order="2"/>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <ScalarVariable name="psi1" valueReference="24" description="Passive elbow angle psi1 (eq 7)" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
@@ -178,35 +172,15 @@
     </ScalarVariable>
     <ScalarVariable name="theta1_dot" valueReference="42" description="Rate of theta1 (velocity feed-forward for a drive)" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/s"/>
-      <Annotations>
-        <Tool name="org.prrr">
-          <Derivatives order="1"/>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <ScalarVariable name="theta2_dot" valueReference="43" description="Rate of theta2" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/s"/>
-      <Annotations>
-        <Tool name="org.prrr">
-          <Derivatives order="1"/>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <ScalarVariable name="theta3_dot" valueReference="44" description="Rate of theta3" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/s"/>
-      <Annotations>
-        <Tool name="org.prrr">
-          <Derivatives order="1"/>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <ScalarVariable name="delta_dot" valueReference="45" description="Rate of delta (0 while the pose is unreachable)" causality="output" variability="continuous">
       <Real unit="m/s" displayUnit="mm/s"/>
-      <Annotations>
-        <Tool name="org.prrr">
-          <Derivatives order="1"/>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <ScalarVariable name="x_act" valueReference="46" description="Actual x from the measured joints by forward kinematics (use_measured; else x)" causality="output" variability="continuous">
       <Real unit="m" displayUnit="mm"/>

@@ -45,6 +45,7 @@ fn run(options: &RobotOptions, extra: impl Fn(bool) -> Vec<(String, Value)>) -> 
     let master = MasterOptions {
         coupling: Coupling::Jacobi,
         record,
+        no_input_derivatives: !options.input_derivatives,
         ..MasterOptions::default()
     };
     simulate_system(&system, &mut cache, &master, |_, _| {}).unwrap()
@@ -88,11 +89,13 @@ fn in_the_default_demo_delta_stays_within_its_joint_error_while_the_platform_mov
 
 #[test]
 fn with_ideal_drives_the_physical_error_tends_to_zero() {
-    // Ideal drives (no quantisation, no backlash, a stiff servo on a fine internal step): what
-    // is left is the lag of the sampled-and-held setpoint, proportional to the step.
-    let at = |step: f64| {
+    // Ideal drives (no quantisation, no backlash, a stiff servo on a fine internal step) with
+    // the setpoints held over the step: what is left is the lag of the sampled-and-held
+    // setpoint, proportional to the step.
+    let run_at = |step: f64, input_derivatives: bool| {
         let options = RobotOptions {
             step,
+            input_derivatives,
             ..RobotOptions::with_scenario(Method::Gain, Scenario::Ideal)
         };
         let r = run(&options, |_| Vec::new());
@@ -103,8 +106,16 @@ fn with_ideal_drives_the_physical_error_tends_to_zero() {
             bound.iter().copied().fold(0.0, f64::max),
         )
     };
+    let at = |step: f64| run_at(step, false);
     let (coarse, bound) = at(1e-3);
     let (fine, _) = at(2.5e-4);
+    // Interpolated setpoints (the master's input derivatives, the default) remove that lag at
+    // the coarse step already.
+    let (interpolated, _) = run_at(1e-3, true);
+    assert!(
+        interpolated < coarse,
+        "interpolated {interpolated} vs held {coarse}"
+    );
     assert!(coarse <= 0.02 * bound, "{coarse} vs bound {bound}");
     assert!(
         fine <= 0.35 * coarse,

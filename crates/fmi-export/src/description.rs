@@ -177,6 +177,9 @@ fn write(
                     ("stepSize", num(e.step_size)),
                 ],
             )?;
+            if fmi2 {
+                write_derivative_annotations(w, vars)?;
+            }
             w.create_element("ModelVariables")
                 .write_inner_content(|w| {
                     for v in vars {
@@ -464,8 +467,7 @@ fn write_variable_fmi2(w: &mut Writer<Vec<u8>>, v: &Variable, state: Attrs) -> i
             };
             let mut attrs = type_attrs(v, true);
             attrs.extend(state);
-            element(w, name, &attrs)?;
-            write_derivative_annotation(w, v)
+            element(w, name, &attrs)
         })?;
     Ok(())
 }
@@ -475,27 +477,45 @@ pub const ANNOTATION_TOOL: &str = "org.prrr";
 
 /// FMI 2 declares input and output derivatives for the whole FMU only
 /// (`canInterpolateInputs`, `maxOutputDerivativeOrder`); a master that must not ask a variable
-/// for an order it lacks learns the variable's own order from
-/// `<Annotations><Tool name="org.prrr"><Derivatives order="n"/></Tool></Annotations>`: for an
-/// input the highest order `fmi2SetRealInputDerivatives` takes, for an output the highest
-/// `fmi2GetRealOutputDerivatives` gives.
-fn write_derivative_annotation(w: &mut Writer<Vec<u8>>, v: &Variable) -> io::Result<()> {
-    let order = match v.causality {
-        Causality::Input => v.input_derivative_order,
-        Causality::Output => v.output_derivative_order,
-        _ => 0,
-    };
-    if order == 0 {
+/// for an order it lacks learns each variable's own order from
+/// `<VendorAnnotations><Tool name="org.prrr"><Derivatives><Variable name="…" order="n"/>`: for
+/// an input the highest order `fmi2SetRealInputDerivatives` takes, for an output the highest
+/// `fmi2GetRealOutputDerivatives` gives. (Model-level, not per `ScalarVariable`: strict
+/// importers such as rust-fmi refuse annotations inside a variable.)
+fn write_derivative_annotations(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> io::Result<()> {
+    let ordered: Vec<(&str, u8)> = vars
+        .iter()
+        .filter_map(|v| {
+            let order = match v.causality {
+                Causality::Input => v.input_derivative_order,
+                Causality::Output => v.output_derivative_order,
+                _ => 0,
+            };
+            (order > 0).then_some((v.name, order))
+        })
+        .collect();
+    if ordered.is_empty() {
         return Ok(());
     }
-    w.create_element("Annotations").write_inner_content(|w| {
-        w.create_element("Tool")
-            .with_attribute(("name", ANNOTATION_TOOL))
-            .write_inner_content(|w| {
-                element(w, "Derivatives", &vec![("order", order.to_string())])
-            })?;
-        Ok(())
-    })?;
+    w.create_element("VendorAnnotations")
+        .write_inner_content(|w| {
+            w.create_element("Tool")
+                .with_attribute(("name", ANNOTATION_TOOL))
+                .write_inner_content(|w| {
+                    w.create_element("Derivatives").write_inner_content(|w| {
+                        for (name, order) in &ordered {
+                            element(
+                                w,
+                                "Variable",
+                                &vec![("name", (*name).to_string()), ("order", order.to_string())],
+                            )?;
+                        }
+                        Ok(())
+                    })?;
+                    Ok(())
+                })?;
+            Ok(())
+        })?;
     Ok(())
 }
 

@@ -21,6 +21,13 @@
 //! An input is set only when its value changed, so an unchanged input costs no re-evaluation.
 //! Each component's connected outputs are read with one `get` (module `exchange`).
 //!
+//! **Input derivatives** — from the transfer after `exitInitializationMode` on, a connection
+//! between FMI 2 FMUs that declare them ([`run::derivative_order`]) also reads the source's
+//! output derivatives with its outputs and sets them on the target with
+//! `fmi2SetRealInputDerivatives` at every application (they hold for the next `doStep` only),
+//! so the target interpolates the input inside the step instead of holding it;
+//! [`MasterOptions::no_input_derivatives`] turns this off.
+//!
 //! **Threads** — with [`Coupling::Jacobi`] and [`MasterOptions::threads`] > 1 the components
 //! are stepped by several threads after the first steps ([`parallel`]): the same calls reach
 //! every instance in the same order, so the results are bit-identical to one thread.
@@ -30,7 +37,8 @@
 //! of time alone, and its measured-joint inputs affect only its forward-kinematics outputs. So
 //! with the manipulator first in the order, Gauss–Seidel hands each drive the setpoint of the
 //! *end* of the step, `r(t_{k+1})`, while Jacobi holds `r(t_k)` over the step (a zero-order hold,
-//! as a sampled servo controller sees it). The two differ by a shift of the reference by one step,
+//! as a sampled servo controller sees it; with input derivatives the drives extrapolate
+//! `r(t_k) + ṙ·τ + r̈·τ²/2` inside the step). The two differ by a shift of the reference by one step,
 //! about `θ̇·h` in joint position. (With the drives first, Gauss–Seidel would equal Jacobi.)
 //!
 //! # Compared with libcosim's fixed-step algorithm
@@ -46,7 +54,7 @@ pub mod parallel;
 mod run;
 
 pub use coupling::Coupling;
-pub use run::{simulate_system, FmuCache, Master, MasterOptions};
+pub use run::{derivative_order, simulate_system, FmuCache, Master, MasterOptions};
 
 #[doc(no_inline)]
 pub use super::system::System;

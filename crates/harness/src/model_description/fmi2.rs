@@ -50,6 +50,8 @@ pub fn parse(root: &Element, version: &str) -> Parsed<ModelDescription> {
             .collect::<Parsed<Vec<_>>>()?,
         None => Vec::new(),
     };
+    let mut variables = variables;
+    read::derivative_orders(root, &mut variables)?;
     read::check_unique_names(&variables)?;
     let structure = root.child("ModelStructure");
     let unknowns = |list: &str| -> Parsed<Vec<usize>> {

@@ -272,8 +272,8 @@ pub struct ScalarVariable {
     pub description: Option<String>,
     /// FMI 3 array variables (with `<Dimension>`) are listed but not read or written.
     pub is_array: bool,
-    /// FMI 2, from the annotation `<Tool name="org.prrr"><Derivatives order="n"/>` (0 without
-    /// it): for an input the highest order of `fmi2SetRealInputDerivatives` it takes, for an
+    /// FMI 2, from `<VendorAnnotations><Tool name="org.prrr"><Derivatives><Variable
+    /// name="…" order="n"/>` (0 where it names none): for an input the highest order of `fmi2SetRealInputDerivatives` it takes, for an
     /// output the highest of `fmi2GetRealOutputDerivatives` it gives. The standard declares
     /// both for the whole FMU only.
     pub derivative_order: u32,

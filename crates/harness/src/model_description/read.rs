@@ -166,7 +166,7 @@ pub fn variable(
         declared_type,
         description: optional_string(outer, "description"),
         is_array: false,
-        derivative_order: derivative_order(outer)?,
+        derivative_order: 0,
     })
 }
 
@@ -343,20 +343,35 @@ fn u32_or(element: &Element, attribute: &str, default: u32) -> Parsed<u32> {
     }
 }
 
-/// The variable's derivative order from `<Annotations><Tool name="org.prrr"><Derivatives
-/// order="n"/>` ([`ScalarVariable::derivative_order`]); 0 without it.
-fn derivative_order(outer: &Element) -> Parsed<u32> {
-    let Some(annotations) = outer.child("Annotations") else {
-        return Ok(0);
+/// Each variable's derivative order from `<VendorAnnotations><Tool name="org.prrr">
+/// <Derivatives><Variable name="…" order="n"/>` ([`ScalarVariable::derivative_order`]); the
+/// variables it does not name keep 0.
+pub fn derivative_orders(root: &Element, variables: &mut [ScalarVariable]) -> Parsed<()> {
+    let Some(annotations) = root.child("VendorAnnotations") else {
+        return Ok(());
     };
     for tool in annotations.children_named("Tool") {
-        if tool.attribute("name") == Some("org.prrr") {
-            if let Some(d) = tool.child("Derivatives") {
-                return u32_or(d, "order", 0);
+        if tool.attribute("name") != Some("org.prrr") {
+            continue;
+        }
+        let Some(list) = tool.child("Derivatives") else {
+            continue;
+        };
+        for entry in list.children_named("Variable") {
+            let name = required(entry, "name")?;
+            let order = u32_or(entry, "order", 0)?;
+            match variables.iter_mut().find(|v| v.name == name) {
+                Some(v) => v.derivative_order = order,
+                None => {
+                    return Err(invalid(
+                        entry,
+                        format!("derivative order of {name:?}, which is no variable"),
+                    ))
+                }
             }
         }
     }
-    Ok(0)
+    Ok(())
 }
 
 /// Rejects two variables with one name (value references may be shared: FMI 2 aliases).
