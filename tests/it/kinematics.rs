@@ -636,3 +636,68 @@ fn the_delta_range_includes_its_ends() {
     assert!(prrr::kinematics::inverse::check_delta(&g, min.next_down()).is_err());
     assert!(prrr::kinematics::inverse::check_delta(&g, max.next_up()).is_err());
 }
+
+/// Table I with every length multiplied by `s` (base and platform joints, links, δ range).
+fn scaled(g: &Geometry, s: f64) -> Geometry {
+    let mut p = *g.params();
+    for i in 0..3 {
+        p.base[i] *= s;
+        p.platform[i] *= s;
+        p.proximal[i] *= s;
+        p.distal[i] *= s;
+    }
+    p.delta_min *= s;
+    p.delta_max *= s;
+    Geometry::new(p).unwrap()
+}
+
+/// Dimensional analysis: a manipulator `s` times larger, at the pose `s` times further out, has
+/// the same angles, the same det A (documented as dimensionless: det A / (l_12 l_22 l_32
+/// |B'1B'3|)), type-I measure, κ and η; γ, J's rotary columns and the position bounds grow with
+/// `s`, the φ bound does not (with the prismatic error scaled too).
+#[test]
+fn dimensionless_quantities_do_not_change_with_the_size_of_the_manipulator() {
+    let g = platform_origin_off_b1();
+    let mut rng = ChaCha8Rng::seed_from_u64(19);
+    let d = 0.1f64.to_radians();
+    for _ in 0..300 {
+        let (pose, delta, mode, ev) = random_regular(&mut rng, &g);
+        for s in [1e-2, 7.0, 1e3] {
+            let big = scaled(&g, s);
+            let errors = JointErrors::new([d, d, d, 10e-6 * s]).unwrap();
+            let p = Pose::new(pose.x * s, pose.y * s, pose.phi);
+            let e = evaluate(&big, &p, delta * s, mode, &errors).unwrap();
+            let same = |what: &str, a: f64, b: f64| {
+                assert!(
+                    (a - b).abs() <= 1e-9 * b.abs().max(1e-12),
+                    "{what} at scale {s}: {a} against {b}"
+                );
+            };
+            for i in 0..3 {
+                same("θ", e.ik.theta()[i], ev.ik.theta()[i]);
+                same("ψ", e.ik.psi()[i], ev.ik.psi()[i]);
+            }
+            same("det A", e.jacobian.det_a, ev.jacobian.det_a);
+            same("type I", e.jacobian.type_one, ev.jacobian.type_one);
+            same("κ", e.indices.kappa, ev.indices.kappa);
+            same("η", e.indices.eta, ev.indices.eta);
+            same("γ", e.indices.gain, ev.indices.gain * s);
+            same("Δx", e.bound.x, ev.bound.x * s);
+            same("Δy", e.bound.y, ev.bound.y * s);
+            same("Δφ", e.bound.phi, ev.bound.phi);
+            same("Δxy", e.bound.xy, ev.bound.xy * s);
+            let (pa, pb) = (big.params(), g.params());
+            same(
+                "det A scale",
+                big.det_a_scale(),
+                g.det_a_scale() * s.powi(4),
+            );
+            same(
+                "the scale's definition",
+                g.det_a_scale(),
+                pb.distal.iter().product::<f64>() * (pb.platform[2] - pb.platform[0]).norm(),
+            );
+            assert_eq!(pa.alpha, pb.alpha);
+        }
+    }
+}

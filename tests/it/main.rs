@@ -22,6 +22,7 @@ mod descriptions;
 mod drive_fmu;
 mod drive_physics;
 mod dynamics;
+mod dynamics_reference;
 mod fmi2_abi;
 mod fmi3_abi;
 mod fuzz;

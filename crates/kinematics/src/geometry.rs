@@ -329,12 +329,27 @@ mod tests {
         assert_ne!(a, c);
         assert_eq!(a.platform_joint(0), Point::zeros());
         let (pa, p0) = (a.params(), g.params());
+        // Every coordinate but B'1's moves, by at most ε (a uniform draw is never exactly 0).
+        let moved = |a: f64, b: f64| a != b && (a - b).abs() <= 1e-3;
         for i in 0..3 {
-            assert!((pa.base[i] - p0.base[i]).amax() <= 1e-3);
-            assert!((pa.distal[i] - p0.distal[i]).abs() <= 1e-3);
-            assert!(pa.distal[i] != p0.distal[i]);
+            assert!(moved(pa.base[i].x, p0.base[i].x) && moved(pa.base[i].y, p0.base[i].y));
+            assert!(moved(pa.proximal[i], p0.proximal[i]));
+            assert!(moved(pa.distal[i], p0.distal[i]));
+            if i > 0 {
+                assert!(moved(pa.platform[i].x, p0.platform[i].x));
+                assert!(moved(pa.platform[i].y, p0.platform[i].y));
+            }
         }
+        assert_eq!(
+            (pa.alpha, pa.delta_min, pa.delta_max),
+            (p0.alpha, p0.delta_min, p0.delta_max)
+        );
         assert_eq!(g.mistuned(0.0, 1).unwrap(), g);
-        assert!(g.mistuned(f64::NAN, 1).is_err());
+        for bad in [f64::NAN, f64::INFINITY, -1e-3] {
+            assert!(
+                matches!(g.mistuned(bad, 1), Err(GeometryError::BadMistune(_))),
+                "{bad}"
+            );
+        }
     }
 }

@@ -154,6 +154,35 @@ mod tests {
         assert_eq!(all[0].flipped(), all[7]);
     }
 
+    /// `from_sign` inverts `sign` (eq 7's ±arccos) and refuses every other integer.
+    #[test]
+    fn branches_parse_from_their_signs_only() {
+        for b in [Branch::Positive, Branch::Negative] {
+            assert_eq!(Branch::from_sign(b.sign() as i64), Some(b));
+        }
+        for s in [0, 2, -2, i64::MAX, i64::MIN] {
+            assert_eq!(Branch::from_sign(s), None, "{s}");
+        }
+    }
+
+    /// `with_prismatic` keeps the rotary errors and replaces Δδ, validating it.
+    #[test]
+    fn with_prismatic_replaces_the_prismatic_error_only() {
+        let e = JointErrors::new([1e-3, 2e-3, 3e-3, 4e-6]).unwrap();
+        assert_eq!(
+            e.with_prismatic(0.0).unwrap().values(),
+            [1e-3, 2e-3, 3e-3, 0.0]
+        );
+        assert_eq!(
+            e.with_prismatic(7e-5).unwrap().values(),
+            [1e-3, 2e-3, 3e-3, 7e-5]
+        );
+        assert!(matches!(
+            e.with_prismatic(-1e-6),
+            Err(KinematicsError::NegativeJointError { name: "ddelta", .. })
+        ));
+    }
+
     #[test]
     fn joint_errors_are_validated() {
         assert!(JointErrors::new([0.0, 0.0, 0.0, 0.0]).is_ok());
