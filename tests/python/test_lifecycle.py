@@ -19,50 +19,27 @@ AFTER = 30  # after it
 
 
 @pytest.mark.parametrize("name", ALL_FMUS)
-def test_get_and_set_fmu_state_replays_the_same_steps(new_slave, name):
-    sc = scenario(name)
-    slave = new_slave(name)
-    sc.begin(slave)
-    sc.run(slave, STEPS)
-    state, t = slave.get_state(), slave.time
-    first = sc.run(slave, AFTER)
-    slave.set_state(state)
-    slave.time = t
-    assert sc.run(slave, AFTER) == first
-    slave.free_state(state)
-
-
-@pytest.mark.parametrize("name", ALL_FMUS)
-def test_a_serialized_state_restores_in_a_second_instance(new_slave, name):
+def test_a_state_replays_here_in_a_second_instance_and_in_another_process(new_slave, tmp_path, name):
     sc = scenario(name)
     a = new_slave(name, "a")
     sc.begin(a)
     sc.run(a, STEPS)
-    state = a.get_state()
+    state, t = a.get_state(), a.time
     data = a.serialize(state)
-    a.free_state(state)
-    t = a.time
+    (tmp_path / "state.bin").write_bytes(data)
     expected = sc.run(a, AFTER)
+
+    a.set_state(state)
+    a.time = t
+    assert sc.run(a, AFTER) == expected, "same instance"
+    a.free_state(state)
 
     b = new_slave(name, "b")
     restored = b.deserialize(data)
     b.set_state(restored)
     b.time = t
-    assert sc.run(b, AFTER) == expected
+    assert sc.run(b, AFTER) == expected, "second instance"
     b.free_state(restored)
-
-
-@pytest.mark.parametrize("name", ALL_FMUS)
-def test_a_serialized_state_restores_in_another_process(new_slave, tmp_path, name):
-    sc = scenario(name)
-    a = new_slave(name)
-    sc.begin(a)
-    sc.run(a, STEPS)
-    state = a.get_state()
-    (tmp_path / "state.bin").write_bytes(a.serialize(state))
-    a.free_state(state)
-    t = a.time
-    expected = sc.run(a, AFTER)
 
     child = f"""
 import json, pathlib, sys
@@ -79,7 +56,7 @@ s.free()
 """
     out = subprocess.run([sys.executable, "-c", child], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
-    assert json.loads(out.stdout) == json.loads(json.dumps(expected))
+    assert json.loads(out.stdout) == json.loads(json.dumps(expected)), "another process"
 
 
 @pytest.mark.parametrize("name", ALL_FMUS)
