@@ -487,3 +487,46 @@ fn a_stretched_elbow_is_a_type_one_error() {
     let d = inverse_dynamics(&g, &m, WorkingMode::default(), &motion(beside)).unwrap();
     assert!(d.torque.iter().chain([&d.force]).all(|x| x.is_finite()));
 }
+
+/// A stretched elbow is refused at every size of the manipulator: Table I scaled by 10⁻³, 1 and
+/// 10³, chain 2 stretched towards many directions (inexact numbers: the links' vectors carry
+/// rounding errors of their size, which the type-I tolerance must cover, scaled with l_i1 l_i2).
+#[test]
+fn a_stretched_elbow_is_refused_at_any_size() {
+    for s in [1e-3, 1.0, 1e3] {
+        let mut p = GeometryParams::table_i();
+        for i in 0..3 {
+            p.base[i] *= s;
+            p.platform[i] *= s;
+            p.proximal[i] *= s;
+            p.distal[i] *= s;
+        }
+        let g = Geometry::new(p).unwrap();
+        let m = MassProperties::table_i(&g);
+        let reach = p.proximal[1] + p.distal[1];
+        let mut stretched = 0;
+        for k in 0..400 {
+            let beta = 0.3 + 0.9 * k as f64 / 400.0;
+            let b2 = p.base[1] + Point::new(beta.cos(), beta.sin()) * reach;
+            let pose = Pose::new(b2.x - p.platform[1].x, b2.y - p.platform[1].y, 0.0);
+            for delta in [0.0, 0.2 * s, 0.4 * s] {
+                let mode = WorkingMode::default();
+                let Ok(ik) = prrr::kinematics::inverse_kinematics(&g, &pose, delta, mode) else {
+                    continue;
+                };
+                if ik.chains[1].cos_psi.abs() != 1.0 {
+                    continue;
+                }
+                stretched += 1;
+                let mut motion = Motion::at_rest(pose, delta);
+                motion.velocity = [0.01 * s, 0.02 * s, 0.0];
+                assert_eq!(
+                    inverse_dynamics(&g, &m, mode, &motion),
+                    Err(DynamicsError::Elbow { chain: 2 }),
+                    "scale {s}, β = {beta}, δ = {delta}"
+                );
+            }
+        }
+        assert!(stretched >= 20, "scale {s}: {stretched} stretched elbows");
+    }
+}
