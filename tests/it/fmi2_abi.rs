@@ -1,5 +1,7 @@
-//! The FMI 2.0 C ABI called directly: lifecycle, call-order guard, argument checks, FMU state,
-//! directional derivatives, resources, logging, threads.
+//! The FMI 2.0 C ABI called directly: lifecycle, call-order guard, argument checks, directional
+//! derivatives, resources, logging, handles. The FMU-state round trip through the C ABI
+//! is in `tiny_model.rs`, instances in parallel threads in `manipulator_fmu.rs` (docs/mutants.md,
+//! "Fewer copies of the same test").
 
 use crate::abi::fmi2::*;
 use crate::common::*;
@@ -287,62 +289,6 @@ fn do_step_checks_time_step_and_stop_time() {
 }
 
 #[test]
-fn fmu_state_round_trip_is_bit_exact_also_in_a_second_instance() {
-    let run = |fmu: &Fmu2, from: usize, to: usize| -> Vec<u64> {
-        let h = 1e-3;
-        (from..to)
-            .map(|i| {
-                assert_eq!(fmu.step(i as f64 * h, h), OK);
-                fmu.real(vr::POSITION.vr()).to_bits()
-            })
-            .collect()
-    };
-    let a = Fmu2::new("fmi2_state_a");
-    a.init(0.0, None);
-    a.set_real(vr::POSITION_REF.vr(), 1.0);
-    run(&a, 0, 100);
-    let mut state = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(a.c, &mut state) }, OK);
-    let first = run(&a, 100, 300);
-    assert_eq!(unsafe { fmi2SetFMUstate(a.c, state) }, OK);
-    assert_eq!(run(&a, 100, 300), first, "restore in the same instance");
-
-    let mut size = 0;
-    assert_eq!(
-        unsafe { fmi2SerializedFMUstateSize(a.c, state, &mut size) },
-        OK
-    );
-    let mut bytes = vec![0i8; size];
-    assert_eq!(
-        unsafe { fmi2SerializeFMUstate(a.c, state, bytes.as_mut_ptr(), size) },
-        OK
-    );
-    assert_eq!(unsafe { fmi2FreeFMUstate(a.c, &mut state) }, OK);
-    assert!(state.is_null());
-
-    let b = Fmu2::new("fmi2_state_b");
-    let mut restored = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { fmi2DeSerializeFMUstate(b.c, bytes.as_ptr(), size, &mut restored) },
-        OK
-    );
-    assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, OK);
-    assert_eq!(run(&b, 100, 300), first, "restore in another instance");
-
-    // Corrupt or foreign bytes are refused with a reason.
-    bytes[0] ^= 1;
-    let mut bad = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { fmi2DeSerializeFMUstate(b.c, bytes.as_ptr(), size, &mut bad) },
-        ERROR
-    );
-    assert!(contains(&b.errors(), "bad magic"));
-    // A state of another instance is not accepted as one of ours.
-    assert_eq!(unsafe { fmi2SetFMUstate(a.c, restored) }, ERROR);
-    assert!(contains(&a.errors(), "not created by this instance"));
-}
-
-#[test]
 fn directional_derivatives_match_finite_differences() {
     let fmu = Fmu2::new("fmi2_derivatives");
     fmu.init(0.0, None);
@@ -459,27 +405,6 @@ fn debug_logging_honours_categories() {
         &fmu.messages(),
         "tunable parameter `position_gain` changed"
     ));
-}
-
-#[test]
-fn instances_run_in_parallel_threads() {
-    let simulate = |name: String, target: f64| {
-        let fmu = Fmu2::new(&name);
-        fmu.init(0.0, None);
-        fmu.set_real(vr::POSITION_REF.vr(), target);
-        for i in 0..500 {
-            assert_eq!(fmu.step(i as f64 * 1e-3, 1e-3), OK);
-        }
-        fmu.real(vr::POSITION.vr()).to_bits()
-    };
-    let serial: Vec<u64> = (0..4)
-        .map(|k| simulate(format!("fmi2_serial{k}"), 0.1 * k as f64))
-        .collect();
-    let threads: Vec<_> = (0..4)
-        .map(|k| std::thread::spawn(move || simulate(format!("fmi2_thread{k}"), 0.1 * k as f64)))
-        .collect();
-    let parallel: Vec<u64> = threads.into_iter().map(|t| t.join().unwrap()).collect();
-    assert_eq!(serial, parallel);
 }
 
 #[test]

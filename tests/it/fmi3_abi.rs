@@ -1,5 +1,7 @@
-//! The FMI 3.0 C ABI called directly: lifecycle, call-order guard, argument checks, FMU state,
-//! derivatives, dependencies, resources, threads.
+//! The FMI 3.0 C ABI called directly: lifecycle, call-order guard, argument checks, derivatives,
+//! dependencies, resources, re-entrancy, handles. The FMU-state round trip through the C ABI
+//! is in `tiny_model.rs`, instances in parallel threads in `manipulator_fmu.rs` (docs/mutants.md,
+//! "Fewer copies of the same test").
 
 use crate::abi::fmi3::*;
 use crate::common::*;
@@ -207,51 +209,12 @@ fn resource_path_without_trailing_separator() {
 }
 
 #[test]
-fn state_serialization_and_derivatives() {
+fn directional_and_adjoint_derivatives_are_the_analytic_partials() {
     let a = Fmu3::new();
     a.init(0.0, None);
     a.set(vr::POSITION_REF.vr(), 0.7);
     for i in 0..100 {
         assert_eq!(a.step(i as f64 * 1e-3, 1e-3), OK);
-    }
-    let mut state = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi3GetFMUState(a.inst, &mut state) }, OK);
-    let mut size = 0;
-    assert_eq!(
-        unsafe { fmi3SerializedFMUStateSize(a.inst, state, &mut size) },
-        OK
-    );
-    let mut bytes = vec![0u8; size];
-    assert_eq!(
-        unsafe { fmi3SerializeFMUState(a.inst, state, bytes.as_mut_ptr(), size) },
-        OK
-    );
-    assert_eq!(
-        unsafe { fmi3FreeFMUState(a.inst, &mut state) },
-        OK,
-        "{:?}",
-        a.messages()
-    );
-
-    let b = Fmu3::new();
-    let mut restored = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { fmi3DeserializeFMUState(b.inst, bytes.as_ptr(), size, &mut restored) },
-        OK
-    );
-    assert_eq!(unsafe { fmi3SetFMUState(b.inst, restored) }, OK);
-    assert_eq!(unsafe { fmi3FreeFMUState(b.inst, &mut restored) }, OK);
-    for i in 100..200 {
-        assert_eq!(a.step(i as f64 * 1e-3, 1e-3), OK);
-        assert_eq!(b.step(i as f64 * 1e-3, 1e-3), OK);
-        for v in [
-            vr::POSITION.vr(),
-            vr::VELOCITY.vr(),
-            vr::TORQUE.vr(),
-            vr::POSITION_MEAS.vr(),
-        ] {
-            assert_eq!(a.get(v).to_bits(), b.get(v).to_bits());
-        }
     }
 
     // Directional and adjoint derivative agree with the analytic partials (transposes).
@@ -289,14 +252,6 @@ fn state_serialization_and_derivatives() {
     };
     assert_eq!(st, OK);
     assert_eq!(adj, [3.0, 0.0]);
-
-    // A too-small buffer is refused (and, being an Error, terminates the instance).
-    assert_eq!(unsafe { fmi3GetFMUState(a.inst, &mut state) }, OK);
-    assert_eq!(
-        unsafe { fmi3SerializeFMUState(a.inst, state, bytes.as_mut_ptr(), 3) },
-        ERROR
-    );
-    assert!(contains(&a.messages(), "smaller than the state"));
 }
 
 #[test]
@@ -337,25 +292,6 @@ fn variable_dependencies_match_the_model_structure() {
         OK
     );
     assert_eq!(n, 0);
-}
-
-#[test]
-fn instances_in_parallel_threads_agree_with_serial_runs() {
-    let simulate = |target: f64| {
-        let fmu = Fmu3::new();
-        fmu.init(0.0, None);
-        fmu.set(vr::POSITION_REF.vr(), target);
-        for i in 0..300 {
-            assert_eq!(fmu.step(i as f64 * 1e-3, 1e-3), OK);
-        }
-        fmu.get(vr::POSITION.vr()).to_bits()
-    };
-    let serial: Vec<u64> = (0..4).map(|k| simulate(k as f64 * 0.2)).collect();
-    let handles: Vec<_> = (0..4)
-        .map(|k| std::thread::spawn(move || simulate(k as f64 * 0.2)))
-        .collect();
-    let parallel: Vec<u64> = handles.into_iter().map(|h| h.join().unwrap()).collect();
-    assert_eq!(serial, parallel);
 }
 
 /// The environment of an importer whose log callback calls back into the FMU.

@@ -249,36 +249,6 @@ fn directional_derivative_uses_the_seed() {
 }
 
 #[test]
-fn instances_in_parallel_threads_are_independent() {
-    for version in VERSIONS {
-        let fmu = Fmu::open(common::lag_fmu(version)).unwrap();
-        let handles: Vec<_> = [1.0, 2.0, 3.0]
-            .into_iter()
-            .map(|u| {
-                let mut lag = fmu.instantiate(&format!("u{u}"), Logging::Off).unwrap();
-                std::thread::spawn(move || {
-                    lag.set_real_by_name("u", u).unwrap();
-                    lag.setup_experiment(0.0, None, None).unwrap();
-                    lag.enter_initialization_mode().unwrap();
-                    lag.exit_initialization_mode().unwrap();
-                    for k in 0..1000 {
-                        lag.do_step(k as f64 * 0.01, 0.01).unwrap();
-                    }
-                    lag.get_real_by_name("y").unwrap()
-                })
-            })
-            .collect();
-        for (u, handle) in [1.0, 2.0, 3.0].into_iter().zip(handles) {
-            let y = handle.join().unwrap();
-            let exact = u * (1.0 - (-10.0f64 / 0.5).exp());
-            assert!((y - exact).abs() < 1e-9, "{version}: {y} vs {exact}");
-        }
-        // Instantiate again after all were freed.
-        drop(fmu.instantiate("again", Logging::Off).unwrap());
-    }
-}
-
-#[test]
 fn fmi2_resource_location_is_a_percent_encoded_uri() {
     // Unpack into a directory whose name has a space and load from there.
     let dir = common::scratch().join(format!("unpacked lag {}", std::process::id()));

@@ -514,29 +514,56 @@ fn measured_joint_derivatives_match_central_differences() {
     }
 }
 
-/// Follow-mode and trajectory-mode outputs of one instance over 1500 steps, as bits.
-fn independent_run(fmu: &Fmu, seed: u64) -> Vec<Vec<Out>> {
-    let mut m = follow(fmu, &format!("thread-{seed}"), &[]);
-    let reference = Reference::read(&mut m);
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let poses: Vec<(Pose, f64)> = (0..1500)
-        .map(|_| reference.random_configuration(&mut rng))
-        .collect();
-    let mut out = run(fmu, &mut m, 0, 1500, &|k| Some((poses[k].0, poses[k].1, 0)));
-    let mut t = initialized(fmu, &format!("trajectory-{seed}"), &[]);
-    out.extend(run(fmu, &mut t, 0, 1500, &|_| None));
-    out
+/// One follow-mode and one trajectory-mode instance with the random poses of `seed`, made on
+/// the calling thread and run wherever the job is moved.
+struct Job<'f> {
+    fmu: &'f Fmu,
+    follow: FmuInstance,
+    trajectory: FmuInstance,
+    poses: Vec<(Pose, f64)>,
 }
 
+impl<'f> Job<'f> {
+    fn new(fmu: &'f Fmu, seed: u64) -> Self {
+        let mut follow = follow(fmu, &format!("thread-{seed}"), &[]);
+        let reference = Reference::read(&mut follow);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let poses = (0..1500)
+            .map(|_| reference.random_configuration(&mut rng))
+            .collect();
+        let trajectory = initialized(fmu, &format!("trajectory-{seed}"), &[]);
+        Self {
+            fmu,
+            follow,
+            trajectory,
+            poses,
+        }
+    }
+
+    /// Follow-mode and trajectory-mode outputs over 1500 steps, as bits.
+    fn run(mut self) -> Vec<Vec<Out>> {
+        let poses = &self.poses;
+        let mut out = run(self.fmu, &mut self.follow, 0, 1500, &|k| {
+            Some((poses[k].0, poses[k].1, 0))
+        });
+        out.extend(run(self.fmu, &mut self.trajectory, 0, 1500, &|_| None));
+        out
+    }
+}
+
+/// Instances of both FMI versions at once, made on the main thread and stepped in others
+/// (FmuInstance is Send), give the results of sequential runs; after all are freed, new ones
+/// give them again.
 #[test]
 fn parallel_instances_give_the_results_of_sequential_ones() {
     let fmus = both();
     let jobs: Vec<(&Fmu, u64)> = fmus.iter().flat_map(|f| [(f, 10), (f, 11)]).collect();
-    let sequential: Vec<_> = jobs.iter().map(|(f, s)| independent_run(f, *s)).collect();
+    let sequential: Vec<_> = jobs.iter().map(|(f, s)| Job::new(f, *s).run()).collect();
+    let prepared: Vec<Job> = jobs.iter().map(|(f, s)| Job::new(f, *s)).collect();
     let parallel: Vec<_> = std::thread::scope(|scope| {
-        let handles: Vec<_> = jobs
-            .iter()
-            .map(|(f, s)| scope.spawn(move || independent_run(f, *s)))
+        let handles: Vec<_> = prepared
+            .into_iter()
+            .map(|job| scope.spawn(move || job.run()))
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
@@ -545,6 +572,11 @@ fn parallel_instances_give_the_results_of_sequential_ones() {
     assert_eq!(
         sequential[0], sequential[2],
         "FMI 2 and FMI 3 share one model core"
+    );
+    assert_eq!(
+        Job::new(&fmus[1], 11).run(),
+        sequential[3],
+        "instantiated again after every instance was freed"
     );
 }
 

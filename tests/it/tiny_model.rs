@@ -285,7 +285,38 @@ fn fmu_states_round_trip_within_and_across_instances_and_versions() {
             y.push(real2(b, vr::Y.vr()).to_bits());
         }
         assert_eq!(y, first, "restored in another instance, through FMI 2");
+
+        // Corrupt bytes are refused with the reason, and so is a state of another instance.
+        let mut bad = std::ptr::null_mut();
+        bytes[0] ^= 1;
+        assert_eq!(
+            fmi2DeSerializeFMUstate(b, bytes.as_ptr().cast(), size, &mut bad),
+            ERROR
+        );
+        assert!(bad.is_null());
+        let said = |instance: &str, what: &str| {
+            fmi2_messages(instance)
+                .iter()
+                .any(|(_, m)| m.contains(what))
+        };
+        assert!(said("tiny_lag_state_b", "bad magic"));
+        let c = instantiate2("tiny_lag_state_c", &tiny().fmi2.token);
+        assert_eq!(fmi2SetFMUstate(c, restored), ERROR);
+        assert!(said("tiny_lag_state_c", "not created by this instance"));
+        fmi2FreeInstance(c);
         fmi2FreeInstance(b);
+
+        // A buffer smaller than the state is refused (an Error: it ends the instance).
+        assert_eq!(fmi3GetFMUState(a, &mut state), OK);
+        assert_eq!(
+            fmi3SerializeFMUState(a, state, bytes.as_mut_ptr(), 3),
+            ERROR
+        );
+        assert!(log
+            .lock()
+            .unwrap()
+            .iter()
+            .any(|(_, _, m)| m.contains("smaller than the state")));
         fmi3FreeInstance(a);
     }
 }
