@@ -321,7 +321,12 @@ fn the_named_deviations_have_the_documented_cause() {
 
 #[test]
 fn docs_reproduction_holds_the_same_table2() {
-    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/reproduction.md"))
+    // The workspace root: this module is also built by crates/planning/tests/reference.rs.
+    let doc = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .map(|dir| dir.join("docs/reproduction.md"))
+        .find(|path| path.is_file())
+        .and_then(|path| std::fs::read_to_string(path).ok())
         .expect("docs/reproduction.md");
     for c in cells() {
         let line = doc_line(&c);
