@@ -409,9 +409,10 @@ fn the_drive_discards_a_step_beyond_its_limit_and_computes_one_at_it() {
     for version in FmiVersion::BOTH {
         let mut inst = Inst::new(drive(), version);
         prepare(&mut inst, &[], Stage::Step);
-        let dt = 1e-4; // internal_step's start value
+        // The integration step at the start values: sample_time / ceil(sample_time / internal_step).
+        let dt = 2.5e-4 / 3.0;
         let t = time(&inst);
-        // 1e6 s would be 1e10 internal steps: refused at once.
+        // 1e6 s would be 1.2e10 internal steps: refused at once.
         let started = Instant::now();
         assert_eq!(inst.step(t, 1e6), DISCARD);
         println!(
@@ -421,7 +422,7 @@ fn the_drive_discards_a_step_beyond_its_limit_and_computes_one_at_it() {
         let news = inst.news();
         assert!(
             news.iter()
-                .any(|m| m.contains("10000000000 internal steps")),
+                .any(|m| m.contains("1200000000") && m.contains(" internal steps of ")),
             "{news:?}"
         );
         // Exactly the limit is done (the grid point t + limit·dt), one internal step more is not.
@@ -699,6 +700,7 @@ fn dependency_configurations(p: &Prepared) -> Vec<Settings> {
                 ("operating_mode", I32(1)),
                 ("delta_source", I32(source)),
                 ("use_measured", Bool(measured)),
+                ("use_true", Bool(measured)),
                 ("compute_nonlinear", Bool(1)),
                 // A wide δ range, so that delta_cmd can make the pose unreachable.
                 ("delta_min", F64(-2.0)),
@@ -774,13 +776,18 @@ fn declared_dependencies_equal_the_observed_ones() {
                 let mut points =
                     vec![first.unwrap_or_else(|| panic!("{base:?}: {:?}", inst.news()))];
                 assert!(matches!(inst.step(0.0, H), OK | WARNING));
-                // Measured joints at the commanded ones, so that forward kinematics converges.
+                // Measured (and true) joints at the commanded ones, so that forward kinematics
+                // converges.
                 if model.info().name == "manipulator" {
                     for (meas, of) in [
                         ("theta1_meas", "theta1"),
                         ("theta2_meas", "theta2"),
                         ("theta3_meas", "theta3"),
                         ("delta_meas", "delta"),
+                        ("theta1_true", "theta1"),
+                        ("theta2_true", "theta2"),
+                        ("theta3_true", "theta3"),
+                        ("delta_true", "delta"),
                     ] {
                         let (_, x) = inst.get(var(model, of));
                         assert_eq!(inst.set(var(model, meas).vr, x), OK);

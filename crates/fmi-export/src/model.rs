@@ -61,6 +61,22 @@ pub trait Model: Send {
     /// freshly made by the model's `create`.
     fn load_state(&mut self, r: &mut Reader<'_>) -> Result<(), StateError>;
 
+    /// Takes the `order`-th time derivative `value` of the Float64 input `input` for the next
+    /// `step` (FMI 2 `fmi2SetRealInputDerivatives`). The layer has checked that the input
+    /// declares that order ([`Variable::input_derivative_order`]) and that `value` is finite.
+    /// Models without interpolated inputs keep the default refusal.
+    fn set_input_derivative(
+        &mut self,
+        _values: &Values,
+        input: ValueRef,
+        order: i32,
+        _value: f64,
+    ) -> Result<(), ModelError> {
+        Err(ModelError::error(format!(
+            "the model takes no derivative of order {order} of value reference {input}"
+        )))
+    }
+
     // ---- Model Exchange (only called on instances of models that declare
     // [`ModelInfo::model_exchange`]). The continuous states, their derivatives and the event
     // indicators are variables of the table ([`ModelExchange`]): the layer gets and sets them

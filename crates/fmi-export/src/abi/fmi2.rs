@@ -111,7 +111,7 @@ macro_rules! __fmi2_table {
                 => call { [I | S | ME_GET] (x_nominal: write[nx]) |inst, f| inst.get_nominals(f, fill(x_nominal, 0.0)) };
 
             fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status
-                => refuse { [SET] "not supported (canInterpolateInputs = false)" };
+                => call { [SET] (vr: read[nvr], order: read[nvr], value: read[nvr]) |inst, f| inst.set_input_derivatives(f, vr, order, value) };
             fmi2GetRealOutputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status
                 => refuse { [S | T] "not supported (maxOutputDerivativeOrder = 0)" };
             fmi2DoStep(c: fmi2Component, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> fmi2Status

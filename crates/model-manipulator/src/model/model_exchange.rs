@@ -70,6 +70,17 @@ impl Follow {
                     r0[k], reference[k]
                 )));
             }
+            let old = self.reference_rate;
+            // A rate that overflows only in its change (a jump of the inputs) gives no
+            // acceleration (the loads' backward difference, see `Follow::command`).
+            self.reference_acceleration = std::array::from_fn(|k| {
+                let a = (rate[k] - old[k]) / dt;
+                if a.is_finite() {
+                    a
+                } else {
+                    0.0
+                }
+            });
             self.reference_rate = rate;
         }
         self.previous_reference = Some((t, reference));
