@@ -23,6 +23,7 @@ mod drive_fmu;
 mod drive_physics;
 mod drive_sizing;
 mod dynamics;
+mod dynamics_reference;
 mod fmi2_abi;
 mod fmi3_abi;
 mod fuzz;
