@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="prrr drive: position-controlled servo axis" guid="44b62c53abf17e38be0126a838843b4c" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="prrr drive: position-controlled servo axis" guid="22cb627fdd6cb97dcb5156e230e1fffd" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+  <ModelExchange modelIdentifier="prrr_drive" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="prrr_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -151,6 +152,24 @@
     <ScalarVariable name="total_inertia" valueReference="91" description="J = inertia + gear_ratio^2 * rotor_inertia, the inertia the plant and the velocity loop gain use [kg.m2 | kg]" causality="calculatedParameter" variability="fixed">
       <Real/>
     </ScalarVariable>
+    <ScalarVariable name="der(motor_position)" valueReference="100" description="Model Exchange: time derivative of the state motor_position, = velocity [rad/s | m/s]" causality="local" variability="continuous">
+      <Real derivative="11"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(velocity)" valueReference="101" description="Model Exchange: time derivative of the state velocity, (torque - load_torque - viscous_friction velocity - coulomb_friction tanh(velocity / coulomb_velocity)) / total_inertia [rad/s2 | m/s2]" causality="local" variability="continuous">
+      <Real derivative="6"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(torque)" valueReference="102" description="Model Exchange: time derivative of the state torque, the current loop (command of the previous tick - torque) / current_time_constant; 0 without lag (torque is then reset at each tick) [N.m/s | N/s]" causality="local" variability="continuous">
+      <Real derivative="7"/>
+    </ScalarVariable>
+    <ScalarVariable name="backlash_closing_up" valueReference="103" description="Model Exchange event indicator: with the joint free, the play left before the motor pushes it up (backlash/2 - (motor_position - position)); while pushing up, velocity; constant 1 without backlash [rad | m, or rad/s | m/s]" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="backlash_closing_down" valueReference="104" description="Model Exchange event indicator: with the joint free, the play left before the motor pushes it down (backlash/2 + (motor_position - position)); while pushing down, -velocity; constant 1 without backlash [rad | m, or rad/s | m/s]" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="controller_ticks" valueReference="105" description="Controller ticks done since the start time (the tick at the start time included)" causality="local" variability="discrete">
+      <Integer/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -166,6 +185,11 @@
       <Unknown index="32" dependencies=""/>
       <Unknown index="33" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="44" dependencies="6"/>
+      <Unknown index="45" dependencies="6 7 28"/>
+      <Unknown index="46" dependencies="7"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="4"/>
       <Unknown index="5"/>
@@ -181,6 +205,9 @@
       <Unknown index="33"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

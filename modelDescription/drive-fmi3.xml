@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="prrr drive: position-controlled servo axis" instantiationToken="3f6bb96dbf870b44a6361eeedc7b942f" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="prrr drive: position-controlled servo axis" instantiationToken="9eb3185480efa66f950686861b11b1bf" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
+  <ModelExchange modelIdentifier="prrr_drive" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="prrr_drive" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -71,6 +72,12 @@
     <Float64 name="speed_limit" valueReference="77" description="Limit of the velocity command |position loop + velocity_ff| [rad/s | m/s]" causality="parameter" variability="fixed" min="1e-9" max="10000000000.0" start="10.0"/>
     <Float64 name="joint_quantum" valueReference="90" description="Position quantum of the encoder seen at the joint [rad | m]" causality="calculatedParameter" variability="fixed"/>
     <Float64 name="total_inertia" valueReference="91" description="J = inertia + gear_ratio^2 * rotor_inertia, the inertia the plant and the velocity loop gain use [kg.m2 | kg]" causality="calculatedParameter" variability="fixed"/>
+    <Float64 name="der(motor_position)" valueReference="100" description="Model Exchange: time derivative of the state motor_position, = velocity [rad/s | m/s]" causality="local" variability="continuous" derivative="17"/>
+    <Float64 name="der(velocity)" valueReference="101" description="Model Exchange: time derivative of the state velocity, (torque - load_torque - viscous_friction velocity - coulomb_friction tanh(velocity / coulomb_velocity)) / total_inertia [rad/s2 | m/s2]" causality="local" variability="continuous" derivative="12"/>
+    <Float64 name="der(torque)" valueReference="102" description="Model Exchange: time derivative of the state torque, the current loop (command of the previous tick - torque) / current_time_constant; 0 without lag (torque is then reset at each tick) [N.m/s | N/s]" causality="local" variability="continuous" derivative="13"/>
+    <Float64 name="backlash_closing_up" valueReference="103" description="Model Exchange event indicator: with the joint free, the play left before the motor pushes it up (backlash/2 - (motor_position - position)); while pushing up, velocity; constant 1 without backlash [rad | m, or rad/s | m/s]" causality="local" variability="continuous"/>
+    <Float64 name="backlash_closing_down" valueReference="104" description="Model Exchange event indicator: with the joint free, the play left before the motor pushes it down (backlash/2 + (motor_position - position)); while pushing down, -velocity; constant 1 without backlash [rad | m, or rad/s | m/s]" causality="local" variability="continuous"/>
+    <Int32 name="controller_ticks" valueReference="105" description="Controller ticks done since the start time (the tick at the start time included)" causality="local" variability="discrete"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies=""/>
@@ -84,6 +91,9 @@
     <Output valueReference="60" dependencies="1"/>
     <Output valueReference="61" dependencies=""/>
     <Output valueReference="62" dependencies=""/>
+    <ContinuousStateDerivative valueReference="100" dependencies="12"/>
+    <ContinuousStateDerivative valueReference="101" dependencies="12 13 50"/>
+    <ContinuousStateDerivative valueReference="102" dependencies="13"/>
     <InitialUnknown valueReference="10"/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>
@@ -98,5 +108,10 @@
     <InitialUnknown valueReference="62"/>
     <InitialUnknown valueReference="90"/>
     <InitialUnknown valueReference="91"/>
+    <InitialUnknown valueReference="100"/>
+    <InitialUnknown valueReference="101"/>
+    <InitialUnknown valueReference="102"/>
+    <EventIndicator valueReference="103"/>
+    <EventIndicator valueReference="104"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -92,6 +92,8 @@ struct Var {
     start: Option<String>,
     unit: Option<String>,
     display_unit: Option<String>,
+    /// Model Exchange: the state this variable is the derivative of.
+    derivative: Option<String>,
 }
 
 fn variables(elements: &[Element], version: FmiVersion) -> Vec<Var> {
@@ -129,6 +131,7 @@ fn variables(elements: &[Element], version: FmiVersion) -> Vec<Var> {
                 .get("displayUnit")
                 .cloned()
                 .or_else(|| declared(elements, typed, "displayUnit")),
+            derivative: typed.attrs.get("derivative").cloned(),
         });
     }
     vars
@@ -168,6 +171,7 @@ fn legal(c: &str, v: &str, i: Option<&str>) -> bool {
             | ("input", "discrete" | "continuous", None)
             | ("output", "constant", Some("exact"))
             | ("output", "discrete" | "continuous", Some(_))
+            | ("local", "discrete" | "continuous", Some(_))
             | ("independent", "continuous", None)
     )
 }
@@ -248,6 +252,8 @@ fn descriptions_are_sane_fmi_interfaces() {
                 .filter(|v| {
                     (v.causality == "output" && matches!(initial(v), Some("approx" | "calculated")))
                         || v.causality == "calculatedParameter"
+                        // Model Exchange's state derivatives.
+                        || v.derivative.is_some()
                 })
                 .collect();
             let (outputs, initials): (Vec<String>, Vec<String>) = match version {

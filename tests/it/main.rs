@@ -20,6 +20,7 @@ mod access_table;
 mod cli_kinematics;
 mod descriptions;
 mod drive_fmu;
+mod drive_model_exchange;
 mod drive_physics;
 mod drive_sizing;
 mod dynamics;

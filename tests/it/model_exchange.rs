@@ -260,16 +260,18 @@ fn cs_discrete(cs: &Fmu3) -> (i32, bool) {
     (segment, switching)
 }
 
+/// Both models declare both interfaces in one description and instantiate for Model
+/// Exchange through both ABIs (the drive's ME port: tests/it/drive_model_exchange.rs).
 #[test]
-fn the_drive_stays_co_simulation_only() {
-    assert!(drive().info().model_exchange.is_none());
-    assert!(Me2::new(drive(), "me2_drive").is_none());
-    assert!(fmi2_messages("me2_drive")
-        .iter()
-        .any(|(_, m)| m.contains("Co-Simulation only")));
-    assert!(Me3::new(drive()).is_none());
-    assert!(manipulator().fmi2.xml.contains("<ModelExchange"));
-    assert!(!drive().fmi2.xml.contains("<ModelExchange"));
+fn both_models_offer_model_exchange_beside_co_simulation() {
+    for model in [manipulator(), drive()] {
+        assert!(model.info().model_exchange.is_some());
+        assert!(Me2::new(model, "me2_both").is_some());
+        assert!(Me3::new(model).is_some());
+        for xml in [&model.fmi2.xml, &model.fmi3.xml] {
+            assert!(xml.contains("<ModelExchange") && xml.contains("<CoSimulation"));
+        }
+    }
 }
 
 /// A call on an FMI 2 instance, returning its status.

@@ -50,7 +50,9 @@ use prrr_fmi_export::units;
 use prrr_fmi_export::variables::Decl;
 use prrr_fmi_export::{Causality, Logger, Model, ModelError, ValueRef, Values};
 
-use Causality::{CalculatedParameter as Calc, Input, Output, Parameter};
+use Causality::{CalculatedParameter as Calc, Input, Local, Output, Parameter};
+
+mod model_exchange;
 
 /// Bound of every position-like input and parameter [rad | m]: past the Int32 encoder count of
 /// the coarsest encoder (one count per turn or per metre: 2^31 · 2π ≈ 1.3·10^10), and small
@@ -342,6 +344,37 @@ prrr_fmi_export::variables! {
         Calc,
         "J = inertia + gear_ratio^2 * rotor_inertia, the inertia the plant and the velocity loop gain use [kg.m2 | kg]",
     );
+    @ 100
+    DER_MOTOR_POSITION: f64 = Decl::float64(
+        "der(motor_position)",
+        Local,
+        "Model Exchange: time derivative of the state motor_position, = velocity [rad/s | m/s]",
+    );
+    DER_VELOCITY: f64 = Decl::float64(
+        "der(velocity)",
+        Local,
+        "Model Exchange: time derivative of the state velocity, (torque - load_torque - viscous_friction velocity - coulomb_friction tanh(velocity / coulomb_velocity)) / total_inertia [rad/s2 | m/s2]",
+    );
+    DER_TORQUE: f64 = Decl::float64(
+        "der(torque)",
+        Local,
+        "Model Exchange: time derivative of the state torque, the current loop (command of the previous tick - torque) / current_time_constant; 0 without lag (torque is then reset at each tick) [N.m/s | N/s]",
+    );
+    BACKLASH_CLOSING_UP: f64 = Decl::float64(
+        "backlash_closing_up",
+        Local,
+        "Model Exchange event indicator: with the joint free, the play left before the motor pushes it up (backlash/2 - (motor_position - position)); while pushing up, velocity; constant 1 without backlash [rad | m, or rad/s | m/s]",
+    );
+    BACKLASH_CLOSING_DOWN: f64 = Decl::float64(
+        "backlash_closing_down",
+        Local,
+        "Model Exchange event indicator: with the joint free, the play left before the motor pushes it down (backlash/2 + (motor_position - position)); while pushing down, -velocity; constant 1 without backlash [rad | m, or rad/s | m/s]",
+    );
+    CONTROLLER_TICKS: i32 = Decl::int32(
+        "controller_ticks",
+        Local,
+        "Controller ticks done since the start time (the tick at the start time included)",
+    );
 }
 
 /// Parameters of the prismatic axis δ derived in docs/drives.md (set `axis_kind` = 1 besides):
@@ -385,8 +418,7 @@ pub const ENTRY: ModelEntry = ModelEntry {
             contents: README,
         }],
         documentation: "A position-controlled servo axis (docs/drives.md of the prrr project derives the equations and defaults). Connect a joint setpoint of the manipulator (theta1..3 in rad with axis_kind = 0, or delta in m with axis_kind = 1) to position_ref, its rate (theta1_dot.., delta_dot) to velocity_ff, the joint's inverse-dynamics effort to load_torque (and to torque_ff to feed it forward), and position_meas back to the manipulator's measured-joint input. The manipulator reports each theta in (-pi, pi]: give rotary joints position_modulo = 2*pi so that a setpoint crossing the wrap is followed the short way.\n\nPlant at the joint: J dw/dt = torque - load_torque - viscous_friction w - coulomb_friction tanh(w / coulomb_velocity), J = inertia + gear_ratio^2 rotor_inertia; torque follows the controller's command through a first-order current loop (current_time_constant) one sample later. Encoder on the motor: joint_quantum = 2 pi / (gear_ratio encoder_counts). Controller every sample_time (ticks at t0 + k sample_time): velocity estimated from encoder count differences, first-order filtered (velocity_filter_time); P position loop with velocity_ff, speed_limit, PI velocity loop (gain J velocity_bandwidth, integral_time) with conditional-integration anti-windup, plus torque_ff + J acceleration_ff, limited to effort_limit. The plant is integrated with ceil(sample_time / internal_step) semi-implicit Euler steps per sample. With FMI 2, position_ref and velocity_ff are extrapolated inside a communication step with the derivatives (order 1 and 2) set by fmi2SetRealInputDerivatives, valid for the next doStep only; otherwise they are held. One doStep performs at most 1000000 integration steps; a longer communication step returns Discard with a message, before anything changes, so that the master can retry with a smaller step.\n\nAxis quantities carry no unit attribute because one model serves rad (rotary) and m (linear); their descriptions name both. Suggested parameters for the prismatic axis: axis_kind 1, inertia 0.5 kg, gear_ratio 628.3 rad/m, rotor_inertia 6.6e-6 kg.m2, viscous_friction 20 N.s/m, coulomb_friction 5 N, coulomb_velocity 0.002 m/s, effort_limit 500 N, speed_limit 1 m/s.",
-        // Co-Simulation only until its Model Exchange port (issue 15).
-        model_exchange: None,
+        model_exchange: Some(model_exchange::INTERFACE),
     },
     create,
 };
@@ -422,6 +454,8 @@ struct Params {
     alpha: f64,
     /// Current-loop factor β = 1 − exp(−h/T_c) over one integration step (1 without lag).
     beta: f64,
+    /// 1/T_c of the current loop, 0 without lag (Model Exchange's dτ/dt = (τ_ref − τ)/T_c).
+    inv_current_time_constant: f64,
     quantum: f64,
     modulo: f64,
     window: f64,
@@ -485,6 +519,10 @@ impl Params {
             h,
             alpha: lag_factor(ts, v.get(vr::VELOCITY_FILTER_TIME)),
             beta: lag_factor(h, v.get(vr::CURRENT_TIME_CONSTANT)),
+            inv_current_time_constant: match v.get(vr::CURRENT_TIME_CONSTANT) {
+                tc if tc > 0.0 => 1.0 / tc,
+                _ => 0.0,
+            },
             quantum: q,
             inv_quantum: 1.0 / q,
             modulo: v.get(vr::POSITION_MODULO),
@@ -696,6 +734,18 @@ pub struct Drive {
     /// known: stepped along the motion by [`recount`], read by the ticks and the outputs.
     count: f64,
     start_time: f64,
+    /// Model Exchange: set by the first event iteration (a Co-Simulation instance has none);
+    /// from then on the continuous states are the importer's (read from the value store) and
+    /// the encoder and in_position are those of the last tick.
+    exchange: bool,
+    /// Ticks done; the next is at `t_0 + ticks·T_s` (Model Exchange's next time event).
+    ticks: u64,
+    /// Model Exchange: the backlash's contact, 0 free (the joint rests at `joint_position`),
+    /// +1 / −1 pushed up / down by the motor at `motor_position − contact_offset`.
+    contact: i32,
+    contact_offset: f64,
+    /// Model Exchange: position_ref at the last tick (for in_position, a discrete output).
+    tick_ref: f64,
     readme_found: bool,
     /// The checked parameters and the tunable values they were made with (`None` after a
     /// restore, whose values may differ).
@@ -703,7 +753,7 @@ pub struct Drive {
 }
 
 /// Version of the drive's state bytes.
-const STATE_VERSION: u8 = 2;
+const STATE_VERSION: u8 = 3;
 
 // The state: what the integration and the ticks update, the grid index and the pending input
 // derivatives. The encoder count and the checked parameters are recomputed from the restored
@@ -722,6 +772,11 @@ prrr_fmi_export::persistent!(Drive {
     steps,
     input_derivatives,
     start_time,
+    exchange,
+    ticks,
+    contact,
+    contact_offset,
+    tick_ref,
     ..
 });
 
@@ -836,6 +891,12 @@ impl Drive {
                 (q, self.encoder_count(q, 1.0 / q))
             }
         };
+        // Model Exchange: the encoder as the last tick read it (a discrete state).
+        let count = if self.exchange {
+            self.tick_count
+        } else {
+            count
+        };
         let measured = count * q;
         v.set(vr::ENCODER_QUANTUM, q);
         v.set(vr::JOINT_QUANTUM, q);
@@ -845,13 +906,18 @@ impl Drive {
             v.get(vr::POSITION_MODULO),
         );
         let window = in_position_window(v);
+        let in_position_error = if self.exchange {
+            position_error(self.tick_ref - measured, v.get(vr::POSITION_MODULO))
+        } else {
+            error
+        };
         v.set(
             vr::IN_POSITION,
-            error.abs() <= window
+            in_position_error.abs() <= window
                 && self.velocity_estimate.abs() <= v.get(vr::POSITION_GAIN) * window,
         );
         v.set(vr::POSITION_MEAS, measured);
-        v.set(vr::POSITION, self.joint_position);
+        v.set(vr::POSITION, self.joint());
         v.set(vr::MOTOR_POSITION, self.motor_position);
         v.set(vr::VELOCITY, self.velocity);
         v.set(vr::VELOCITY_ESTIMATE, self.velocity_estimate);
@@ -863,6 +929,7 @@ impl Drive {
             count.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32,
         );
         v.set(vr::SATURATED, self.saturated);
+        self.write_exchange(v);
     }
 }
 
@@ -905,7 +972,18 @@ impl Model for Drive {
     }
 
     fn evaluate(&mut self, v: &mut Values) {
+        if self.exchange {
+            self.read_states(v);
+        }
         self.write_outputs(v);
+    }
+
+    fn update_discrete_states(
+        &mut self,
+        v: &mut Values,
+        _log: &Logger,
+    ) -> Result<prrr_fmi_export::model::EventUpdate, ModelError> {
+        self.event_iteration(v)
     }
 
     fn step(&mut self, v: &mut Values, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
@@ -941,6 +1019,7 @@ impl Model for Drive {
                 let time = self.start_time + (self.steps / p.substeps) as f64 * p.ts;
                 let (r, vff) = u.setpoint(time);
                 self.tick(&p, r, vff, &u);
+                self.ticks = self.steps / p.substeps + 1;
             }
             self.substep(&p, u.load);
             self.steps += 1;
@@ -1028,6 +1107,8 @@ impl Model for Drive {
             restored.velocity_estimate,
             restored.tick_count,
             restored.start_time,
+            restored.contact_offset,
+            restored.tick_ref,
             d[0],
             d[1],
             d[2],
@@ -1075,11 +1156,15 @@ mod tests {
         steps(&mut d, &mut v, 40, &log);
         let mut w = Writer::default();
         d.save_state(&mut w);
-        // Version 2 of the drive's state: the version, nine f64 (motor position, velocity,
+        // Version 3 of the drive's state: the version, nine f64 (motor position, velocity,
         // joint position, integral, effort, effort reference, effort command, velocity
         // estimate, count at the last tick), the saturation flag, the step count (u64), four
-        // input derivatives and the start time.
-        assert_eq!(w.bytes.len(), 1 + 9 * 8 + 1 + 8 + 4 * 8 + 8);
+        // input derivatives and the start time; then Model Exchange's flag, tick count (u64),
+        // contact mode (i32), contact offset and setpoint at the last tick.
+        assert_eq!(
+            w.bytes.len(),
+            1 + 9 * 8 + 1 + 8 + 4 * 8 + 8 + 1 + 8 + 4 + 8 + 8
+        );
         assert_eq!(w.bytes[0], STATE_VERSION);
         assert_eq!(w.bytes[1..9], d.motor_position.to_bits().to_le_bytes());
         // 40 ms at the default sample time of 0.25 ms, three integration steps per sample
