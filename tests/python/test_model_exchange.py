@@ -1,7 +1,8 @@
 """Model Exchange (issue 15) through fmpy: both interfaces in one archive and one binary, the
 manipulator's ME runs with CVode and Euler against its CS run at the same times (trajectory
 mode), and follow mode driven by an input signal against the independent kinematics of that
-input at the same instant (no step of lag)."""
+input at the same instant (no step of lag); the drive's ME runs (CVode, Euler) against its CS
+run, its time events at the controller ticks."""
 
 import math
 import zipfile
@@ -14,8 +15,11 @@ from fmpy import read_model_description
 import reference as ref
 from conftest import DRIVE, MANIPULATOR, fmu_file
 
-# The models that declare Model Exchange (the drive's port follows its rework).
-MODEL_EXCHANGE = MANIPULATOR
+# The models that declare Model Exchange: all of them.
+MODEL_EXCHANGE = MANIPULATOR + DRIVE
+# Continuous states and event indicators: the manipulator has none; the drive integrates the
+# motor position, velocity and torque, and watches the backlash's contact.
+STATES = {"manipulator": (0, 0), "drive": (3, 2)}
 
 
 def float_outputs(md):
@@ -27,7 +31,8 @@ def test_the_description_declares_both_interfaces_for_one_binary(name):
     md = read_model_description(str(fmu_file(name)))
     assert md.modelExchange is not None and md.coSimulation is not None
     assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
-    assert md.numberOfContinuousStates == 0 and md.numberOfEventIndicators == 0
+    states = STATES[name.split("-")[0]]
+    assert (md.numberOfContinuousStates, md.numberOfEventIndicators) == states
     with zipfile.ZipFile(fmu_file(name)) as z:
         binaries = [n for n in z.namelist() if n.startswith("binaries/") and not n.endswith("/")]
     # One library per platform, the one both interfaces name.
@@ -35,12 +40,6 @@ def test_the_description_declares_both_interfaces_for_one_binary(name):
     assert len(platforms) == len(set(platforms)) >= 1, binaries
     for n in binaries:
         assert n.rsplit("/", 1)[-1].rsplit(".", 1)[0] == md.coSimulation.modelIdentifier, n
-
-
-@pytest.mark.parametrize("name", DRIVE)
-def test_the_drive_is_still_co_simulation_only(name):
-    md = read_model_description(str(fmu_file(name)))
-    assert md.coSimulation is not None and md.modelExchange is None
 
 
 def simulate(name, **kwargs):
@@ -56,7 +55,7 @@ def rows_at(result, times):
 
 
 @pytest.mark.parametrize("solver", ["CVode", "Euler"])
-@pytest.mark.parametrize("name", MODEL_EXCHANGE)
+@pytest.mark.parametrize("name", MANIPULATOR)
 def test_trajectory_mode_me_equals_cs_over_the_default_experiment(name, solver):
     md = read_model_description(str(fmu_file(name)))
     outputs = float_outputs(md)
@@ -86,7 +85,7 @@ def test_trajectory_mode_me_equals_cs_over_the_default_experiment(name, solver):
     np.testing.assert_array_equal(at["switching"][away], cs["switching"][away])
 
 
-@pytest.mark.parametrize("name", MODEL_EXCHANGE)
+@pytest.mark.parametrize("name", MANIPULATOR)
 def test_follow_mode_has_no_lag_in_model_exchange(name):
     """x_ref, y_ref ramp; ME's theta at each output time is the reference inverse kinematics of
     the input at that time. CS, for contrast, shows the inputs of one step earlier."""
@@ -118,7 +117,7 @@ def test_follow_mode_has_no_lag_in_model_exchange(name):
     print(f"{name}: follow mode, ME |theta - IK(input)| = {worst:.1e} rad; CS lags x by {lag:.1e} m")
 
 
-@pytest.mark.parametrize("name", MODEL_EXCHANGE)
+@pytest.mark.parametrize("name", MANIPULATOR)
 def test_a_switch_request_from_the_importer_is_an_event(name):
     """Follow mode, delta switched by the FMU: fmpy changes switch_request at t = 0.3 in event
     mode; delta's switch starts then, as in CS when the step from 0.3 sees the request, and
@@ -140,3 +139,100 @@ def test_a_switch_request_from_the_importer_is_an_event(name):
     assert len(on) > 0 and np.all(np.diff(on) < 0.011), "one contiguous switching interval"
     assert not me["switching"][-1] and np.all(~me["switching"][before])
     np.testing.assert_array_equal(me["switching"][after][1:-1], cs["switching"][after][1:-1])
+
+
+# The drive: a setpoint step of 0.5 rad against a load of 0.4 N.m (the default experiment's
+# inputs are all 0, at rest), ME integrated by fmpy against the FMU's own CS integration.
+DRIVE_START = {"position_ref": 0.5, "load_torque": 0.4}
+DRIVE_OUTPUTS = [
+    "position_meas", "position", "motor_position", "velocity", "torque", "following_error",
+    "velocity_estimate", "torque_command",
+]  # fmt: skip
+# Read after the tick at an output time: what CS reads at that grid point (the encoder); the
+# other outputs before it (CS's doStep from that time starts with the tick).
+AFTER_TICK = {"position_meas", "following_error"}
+
+
+def drive_rows(me, times):
+    """For each time, the first row of the ME result there (before the event) and the last."""
+    t = me["time"]
+    first = np.searchsorted(t, times - 1e-9, side="left")
+    last = np.searchsorted(t, times + 1e-9, side="right") - 1
+    assert np.all(np.abs(t[first] - times) < 1e-9) and np.all(np.abs(t[last] - times) < 1e-9)
+    return me[first], me[last]
+
+
+def drive_deviation(name, stop, internal_step=1e-4, me_interval=1e-3, **me_options):
+    """max |ME - CS| / range(CS) per output over (0, stop] (CS with `internal_step`), and the
+    ME result. fmpy's first ME row is after the start time's event (tick 0), so the comparison
+    starts at the first output time."""
+    cs = simulate(
+        name, fmi_type="CoSimulation", output=DRIVE_OUTPUTS, stop_time=stop, output_interval=1e-3,
+        start_values=dict(DRIVE_START, internal_step=internal_step),
+    )  # fmt: skip
+    me = simulate(
+        name, fmi_type="ModelExchange", output=DRIVE_OUTPUTS + ["controller_ticks"], stop_time=stop,
+        output_interval=me_interval, start_values=DRIVE_START, **me_options,
+    )  # fmt: skip
+    cs = cs[1:]
+    before, after = drive_rows(me, cs["time"])
+    deviation = {}
+    for o in DRIVE_OUTPUTS:
+        got = (after if o in AFTER_TICK else before)[o]
+        span = float(np.ptp(cs[o]))
+        assert span > 0, o
+        deviation[o] = float(np.max(np.abs(got - cs[o]))) / span
+    return deviation, me
+
+
+def drive_report(label, deviation):
+    print(f"{label}: " + ", ".join(f"{o} {100 * d:.3f}%" for o, d in deviation.items()))
+
+
+@pytest.mark.parametrize("name", DRIVE)
+def test_the_drive_me_cvode_run_follows_its_cs_run_within_2_percent(name):
+    """Over the default experiment (2 s). CS integrates with semi-implicit Euler, first order in
+    its step: with the default internal_step (3 steps per sample, 83 us) the torque's transient
+    out of saturation is 2.1 % of its range off the CVode solution (the command 2.3 %), a quarter of the step
+    (10 per sample) brings every output within 0.7 %: the difference is CS's integration error,
+    and ME is the limit it converges to."""
+    md = read_model_description(str(fmu_file(name)))
+    stop = float(md.defaultExperiment.stopTime)
+    cvode = dict(solver="CVode", relative_tolerance=1e-9)
+    coarse, me = drive_deviation(name, stop, **cvode)
+    drive_report(f"{name} CVode vs CS internal_step 1e-4 over (0, {stop}] s", coarse)
+    fine, _ = drive_deviation(name, stop, internal_step=2.5e-5, **cvode)
+    drive_report(f"{name} CVode vs CS internal_step 2.5e-5 over (0, {stop}] s", fine)
+    for o in DRIVE_OUTPUTS:
+        assert fine[o] < 0.02 and coarse[o] < 0.025, (o, fine[o], coarse[o])
+        # First order: a quarter of the step, about a quarter of the difference.
+        assert fine[o] < 0.5 * coarse[o], (o, fine[o], coarse[o])
+    # One time event per controller tick: ticks at 0, Ts, ..., stop (the last one included).
+    ts = 2.5e-4
+    assert me["controller_ticks"][-1] == round(stop / ts) + 1
+
+
+@pytest.mark.parametrize("name", DRIVE)
+def test_the_drive_me_euler_run_follows_its_cs_run(name):
+    # fmpy's Euler takes one step per output interval (or up to the next event): 10 us.
+    euler = dict(solver="Euler", step_size=1e-5, me_interval=1e-5)
+    deviation, _ = drive_deviation(name, 0.1, internal_step=1e-5, **euler)
+    drive_report(f"{name} Euler 10 us vs CS internal_step 1e-5 over (0, 0.1] s", deviation)
+    for o, d in deviation.items():
+        assert d < 0.02, (o, d)
+
+
+@pytest.mark.parametrize("name", DRIVE)
+def test_the_drive_announces_each_controller_tick_as_a_time_event(name):
+    """fmpy's ME loop records a row before and after each event: the rows at repeated times are
+    the events, one at every tick t0 + k Ts up to the stop time (none between)."""
+    stop, ts = 0.01, 2.5e-4
+    me = simulate(
+        name, fmi_type="ModelExchange", solver="CVode", stop_time=stop, output_interval=stop,
+        start_values=DRIVE_START, output=["controller_ticks"], record_events=True,
+    )  # fmt: skip
+    t = me["time"]
+    events = np.unique(t[1:][np.diff(t) == 0])
+    ticks = np.arange(1, round(stop / ts) + 1) * ts
+    np.testing.assert_allclose(events, ticks, rtol=0, atol=1e-12)
+    assert me["controller_ticks"][-1] == len(ticks) + 1
