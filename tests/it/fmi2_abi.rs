@@ -196,10 +196,10 @@ fn instantiate_returns_null_and_says_why() {
             0,
         )
     };
-    assert!(c.is_null());
-    assert!(fmi2_messages("fmi2_me")
-        .iter()
-        .any(|(_, m)| m.contains("Co-Simulation only")));
+    // The drive offers Model Exchange too (a Co-Simulation-only model's refusal:
+    // tiny_model::a_co_simulation_only_model_refuses_model_exchange).
+    assert!(!c.is_null(), "{:?}", fmi2_messages("fmi2_me"));
+    unsafe { fmi2FreeInstance(c) };
     let c = unsafe {
         fmi2Instantiate(
             name.as_ptr(),

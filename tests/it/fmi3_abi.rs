@@ -167,10 +167,12 @@ fn instantiate_refuses_wrong_tokens_and_other_interfaces() {
             Some(log3),
         )
     };
-    assert!(me.is_null());
+    // The drive offers Model Exchange too (a Co-Simulation-only model's refusal:
+    // tiny_model::a_co_simulation_only_model_refuses_model_exchange).
+    assert!(!me.is_null());
+    unsafe { fmi3FreeInstance(me) };
     let messages: Vec<String> = log.lock().unwrap().iter().map(|m| m.2.clone()).collect();
     assert!(contains(&messages, "matches no model"), "{messages:?}");
-    assert!(contains(&messages, "Co-Simulation only"));
     // A NULL logger is allowed in FMI 3.
     let quiet = unsafe {
         fmi3InstantiateCoSimulation(

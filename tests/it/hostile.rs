@@ -626,6 +626,8 @@ fn declared(p: &Prepared, version: FmiVersion) -> BTreeMap<u32, BTreeSet<u32>> {
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut order: Vec<u32> = Vec::new(); // FMI 2: index - 1 → value reference
     let mut out = BTreeMap::new();
+    // FMI 2: the ModelStructure list being read (Outputs, Derivatives, InitialUnknowns).
+    let mut list = String::new();
     let attr = |e: &quick_xml::events::BytesStart, name: &str| -> Option<String> {
         e.attributes()
             .flatten()
@@ -650,9 +652,12 @@ fn declared(p: &Prepared, version: FmiVersion) -> BTreeMap<u32, BTreeSet<u32>> {
                     (FmiVersion::Fmi2, "ScalarVariable") => {
                         order.push(attr(&e, "valueReference").unwrap().parse().unwrap());
                     }
-                    (FmiVersion::Fmi2, "Unknown") => {
-                        // Only the Outputs list carries dependencies here; InitialUnknowns
-                        // declare none (= every known, FMI 2 §2.2.8).
+                    (FmiVersion::Fmi2, "Outputs" | "Derivatives" | "InitialUnknowns") => {
+                        list = name.clone();
+                    }
+                    (FmiVersion::Fmi2, "Unknown") if list == "Outputs" => {
+                        // InitialUnknowns declare no dependencies here (= every known, FMI 2
+                        // §2.2.8); Model Exchange's Derivatives are not outputs.
                         if let Some(deps) = attr(&e, "dependencies") {
                             let index: usize = attr(&e, "index").unwrap().parse().unwrap();
                             let deps = numbers(Some(deps))

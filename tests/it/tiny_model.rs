@@ -336,3 +336,47 @@ fn the_lag_has_the_same_functions_as_every_model() {
     assert!(xml.contains("modelIdentifier=\"tiny_lag\""), "{xml}");
     assert!(xml.contains("name=\"steps\""));
 }
+
+/// A model without `model_exchange` (the lag here; both shipped models declare it) is refused
+/// for Model Exchange through both ABIs, with the reason.
+#[test]
+fn a_co_simulation_only_model_refuses_model_exchange() {
+    let callbacks = Box::leak(Box::new(fmi2_callbacks()));
+    let (name, guid) = (cstring("tiny_me2"), cstring(&tiny().fmi2.token));
+    // SAFETY (test): valid strings; the callbacks live for the rest of the process.
+    let c = unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            fmi_sys::fmi2::fmi2Type_fmi2ModelExchange,
+            guid.as_ptr(),
+            std::ptr::null(),
+            callbacks,
+            0,
+            0,
+        )
+    };
+    assert!(c.is_null());
+    assert!(fmi2_messages("tiny_me2")
+        .iter()
+        .any(|(_, m)| m.contains("Co-Simulation only")));
+    let log: Box<Log3> = Box::new(Mutex::new(Vec::new()));
+    let (name, token) = (cstring("tiny_me3"), cstring(&tiny().fmi3.token));
+    // SAFETY (test): valid strings; `log` outlives the call.
+    let me = unsafe {
+        fmi3InstantiateModelExchange(
+            name.as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            false,
+            false,
+            &*log as *const Log3 as *mut c_void,
+            Some(log3),
+        )
+    };
+    assert!(me.is_null());
+    assert!(log
+        .lock()
+        .unwrap()
+        .iter()
+        .any(|m| m.2.contains("Co-Simulation only")));
+}
