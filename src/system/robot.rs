@@ -101,7 +101,7 @@ pub enum Scenario {
     /// encoders (motor side) see the joints in position while the joints are not.
     Backlash,
     /// A joint-side encoder of 3600 counts per joint revolution and 10 µm on δ
-    /// (`encoder_counts` = 0): one count is the error model's Δθ, Δδ (the drives before issue 16).
+    /// (`encoder_counts` = 0): one count is the error model's Δθ, Δδ (the default drive of earlier versions).
     CoarseEncoder,
     /// Near-ideal drives: no backlash, 2²⁴ counts per motor revolution and the default
     /// loop ten times faster ([`IDEAL_SERVO`]: every time constant / 10, every gain × 10, so

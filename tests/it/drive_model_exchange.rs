@@ -1,4 +1,4 @@
-//! The drive's Model Exchange interface (issue 15), in-process: an importer's loop through the
+//! The drive's Model Exchange interface, in-process: an importer's loop through the
 //! FMI 3 C functions (explicit Euler, time events at the announced instants, state events where
 //! an indicator changes sign) counts one time event per controller tick at `t_0 + k·T_s` and
 //! follows the drive's own Co-Simulation run, with and without backlash; the derivatives the

@@ -1,4 +1,4 @@
-//! Model Exchange through the in-process C ABI (issue 15): the call order of both standards'
+//! Model Exchange through the in-process C ABI: the call order of both standards'
 //! state machines, NULL / zero-length arrays, `setTime` invalidating the outputs, time events
 //! counted against the instants where Co-Simulation's discrete outputs change, the
 //! manipulator's ME outputs against its CS outputs at the same times, a switch request in

@@ -1,4 +1,4 @@
-//! The error budget of the co-simulated system (issue 16) against independent references: the
+//! The error budget of the co-simulated system against independent references: the
 //! manipulator's robot loads against the library's inverse dynamics of the motion rebuilt from
 //! its own sampled pose, the physical pose error against the Jacobian image of the true joint
 //! errors (with backlash), its convergence to zero with ideal drives, and δ inside its error

@@ -1,4 +1,4 @@
-"""Model Exchange (issue 15) through fmpy: both interfaces in one archive and one binary, the
+"""Model Exchange through fmpy: both interfaces in one archive and one binary, the
 manipulator's ME runs with CVode and Euler against its CS run at the same times (trajectory
 mode), and follow mode driven by an input signal against the independent kinematics of that
 input at the same instant (no step of lag); the drive's ME runs (CVode, Euler) against its CS

@@ -1,4 +1,4 @@
-//! The in-position handshake of trajectory mode (issue 16): the platform leaves a corner — the
+//! The in-position handshake of trajectory mode: the platform leaves a corner — the
 //! end of a δ switch, or the end of the move where the switch has zero length — only once the
 //! measured joints are in position, |θ_i,meas − θ_i| ≤ Δθ_i and |δ_meas − δ| ≤ Δδ (the joint
 //! errors of eq 14), so that the error model's premise holds when the platform moves.

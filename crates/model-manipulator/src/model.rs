@@ -27,7 +27,7 @@ use super::variables::{vr, MAX_CORNERS, VARIABLES};
 
 /// Version of the manipulator's state bytes: 7 with the joint accelerations (output
 /// derivatives of order 2); 6 with the physical pose, the in-position
-/// handshake and follow mode's accelerations (issue 16); 5 held Model Exchange's latched
+/// handshake and follow mode's accelerations; 5 held Model Exchange's latched
 /// discrete outputs; 4 followed the `persistent!` declarations below; 3 wrote the warning
 /// flags last.
 const STATE_VERSION: u8 = 7;

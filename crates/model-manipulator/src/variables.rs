@@ -511,7 +511,7 @@ prrr_fmi_export::variables! {
         Calc,
         "Every side has a feasible delta and every corner switch is feasible",
     );
-    // ---- Inputs: the true joint positions (issue 16), for the physical pose error.
+    // ---- Inputs: the true joint positions wired from the drives, for the physical pose error.
     @ 220
     THETA_TRUE: [f64; 3] = [
         Decl::float64(
