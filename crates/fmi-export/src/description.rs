@@ -207,6 +207,29 @@ fn write(
     Ok(String::from_utf8(bytes).expect("quick-xml writes UTF-8"))
 }
 
+/// The capability flags both interfaces declare alike: instances, FMU states, derivatives.
+fn instance_capabilities(fmi2: bool) -> Attrs {
+    let t = || "true".to_string();
+    let f = || "false".to_string();
+    if fmi2 {
+        vec![
+            ("canBeInstantiatedOnlyOncePerProcess", f()),
+            ("canNotUseMemoryManagementFunctions", t()),
+            ("canGetAndSetFMUstate", t()),
+            ("canSerializeFMUstate", t()),
+            ("providesDirectionalDerivative", t()),
+        ]
+    } else {
+        vec![
+            ("canBeInstantiatedOnlyOncePerProcess", f()),
+            ("canGetAndSetFMUState", t()),
+            ("canSerializeFMUState", t()),
+            ("providesDirectionalDerivatives", t()),
+            ("providesAdjointDerivatives", t()),
+        ]
+    }
+}
+
 fn write_capabilities(w: &mut Writer<Vec<u8>>, info: &ModelInfo, fmi2: bool) -> io::Result<()> {
     let t = || "true".to_string();
     let f = || "false".to_string();
@@ -219,25 +242,13 @@ fn write_capabilities(w: &mut Writer<Vec<u8>>, info: &ModelInfo, fmi2: bool) -> 
             if !me.needs_completed_integrator_step {
                 attrs.push(("completedIntegratorStepNotNeeded", t()));
             }
-            attrs.extend([
-                ("canBeInstantiatedOnlyOncePerProcess", f()),
-                ("canNotUseMemoryManagementFunctions", t()),
-                ("canGetAndSetFMUstate", t()),
-                ("canSerializeFMUstate", t()),
-                ("providesDirectionalDerivative", t()),
-            ]);
+            attrs.extend(instance_capabilities(true));
         } else {
-            attrs.extend([
-                ("canBeInstantiatedOnlyOncePerProcess", f()),
-                ("canGetAndSetFMUState", t()),
-                ("canSerializeFMUState", t()),
-                ("providesDirectionalDerivatives", t()),
-                ("providesAdjointDerivatives", t()),
-                (
-                    "needsCompletedIntegratorStep",
-                    me.needs_completed_integrator_step.to_string(),
-                ),
-            ]);
+            attrs.extend(instance_capabilities(false));
+            attrs.extend([(
+                "needsCompletedIntegratorStep",
+                me.needs_completed_integrator_step.to_string(),
+            )]);
         }
         element(w, "ModelExchange", &attrs)?;
     }
@@ -267,20 +278,12 @@ fn write_capabilities(w: &mut Writer<Vec<u8>>, info: &ModelInfo, fmi2: bool) -> 
             ),
             ("maxOutputDerivativeOrder", max_output_order.to_string()),
             ("canRunAsynchronuously", f()),
-            ("canBeInstantiatedOnlyOncePerProcess", f()),
-            ("canNotUseMemoryManagementFunctions", t()),
-            ("canGetAndSetFMUstate", t()),
-            ("canSerializeFMUstate", t()),
-            ("providesDirectionalDerivative", t()),
         ]);
+        attrs.extend(instance_capabilities(true));
     } else {
+        attrs.extend([("needsExecutionTool", f())]);
+        attrs.extend(instance_capabilities(false));
         attrs.extend([
-            ("needsExecutionTool", f()),
-            ("canBeInstantiatedOnlyOncePerProcess", f()),
-            ("canGetAndSetFMUState", t()),
-            ("canSerializeFMUState", t()),
-            ("providesDirectionalDerivatives", t()),
-            ("providesAdjointDerivatives", t()),
             ("canHandleVariableCommunicationStepSize", t()),
             ("maxOutputDerivativeOrder", max_output_order.to_string()),
             ("hasEventMode", f()),

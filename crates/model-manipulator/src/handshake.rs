@@ -109,22 +109,9 @@ impl Handshake {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::timeline::MotionLimits;
-    use prrr_kinematics::Point;
 
     fn timeline() -> Timeline {
-        let corners = [
-            Point::new(0.5, 0.5),
-            Point::new(0.3, 0.5),
-            Point::new(0.4, 0.7),
-        ];
-        let limits = MotionLimits {
-            speed: 0.2,
-            acceleration: 1.0,
-            delta_speed: 0.1,
-            delta_acceleration: 0.5,
-        };
-        Timeline::new(&corners, 0.0, &[0.1, -0.2, 0.3], &limits)
+        crate::timeline::fixture::triangle(&[0.1, -0.2, 0.3])
     }
 
     /// Runs the handshake over `duration` at step `h` with `settle(k)` telling whether the

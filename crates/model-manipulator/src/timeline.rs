@@ -220,11 +220,15 @@ impl Timeline {
     }
 }
 
+/// The test fixture of the crate's timeline tests: a small triangle of corners at φ = 0 with
+/// the δ of each side, and moderate motion limits.
 #[cfg(test)]
-mod tests {
+pub(crate) mod fixture {
     use super::*;
 
-    fn limits() -> MotionLimits {
+    pub(crate) const CORNERS: [(f64, f64); 3] = [(0.5, 0.5), (0.3, 0.5), (0.4, 0.7)];
+
+    pub(crate) fn limits() -> MotionLimits {
         MotionLimits {
             speed: 0.2,
             acceleration: 1.0,
@@ -232,6 +236,20 @@ mod tests {
             delta_acceleration: 0.5,
         }
     }
+
+    pub(crate) fn corners() -> [Point; 3] {
+        CORNERS.map(|(x, y)| Point::new(x, y))
+    }
+
+    pub(crate) fn triangle(deltas: &[f64; 3]) -> Timeline {
+        Timeline::new(&corners(), 0.0, deltas, &limits())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixture::limits;
+    use super::*;
 
     #[test]
     fn cycle_visits_corners_and_switches_with_the_pose_held() {

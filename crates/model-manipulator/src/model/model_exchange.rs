@@ -211,22 +211,10 @@ impl Manipulator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use prrr_kinematics::Point;
 
     fn timeline() -> Timeline {
-        let corners = [
-            Point::new(0.5, 0.5),
-            Point::new(0.3, 0.5),
-            Point::new(0.4, 0.7),
-        ];
-        let limits = MotionLimits {
-            speed: 0.2,
-            acceleration: 1.0,
-            delta_speed: 0.1,
-            delta_acceleration: 0.5,
-        };
         // The second switch has zero length: its phase lasts no time.
-        Timeline::new(&corners, 0.0, &[0.1, 0.3, 0.3], &limits)
+        crate::timeline::fixture::triangle(&[0.1, 0.3, 0.3])
     }
 
     /// Walking from event to event visits every phase of positive length once per cycle, and
