@@ -85,7 +85,10 @@ def work(tmp_path_factory):
     folder = tmp_path_factory.mktemp("ssp ecos")
     fmus = folder / "fmus"
     prrr("ssp", "--out", str(folder / "system.ssp"), "--method", METHOD, "--fmu-dir", str(fmus), "--step", str(STEP))
-    prrr("demo", "--quiet", "--out-dir", str(folder / "prrr"), "--fmu-dir", str(fmus), "--step", str(STEP))
+    # ecos holds each input over a step (it sets no input derivatives), so prrr's master
+    # runs with held inputs too.
+    prrr("demo", "--quiet", "--out-dir", str(folder / "prrr"), "--fmu-dir", str(fmus), "--step", str(STEP),
+         "--no-input-derivatives")
     with (folder / "prrr" / f"system_{METHOD}.csv").open() as f:
         rows = list(csv.DictReader(f))
     ours = {name: np.array([float(r[name]) for r in rows]) for name in rows[0]}

@@ -71,7 +71,10 @@ def work(tmp_path_factory) -> pathlib.Path:
     folder = tmp_path_factory.mktemp("ssp libcosim")
     fmus = pathlib.Path(os.environ.get("PRRR_FMU_DIR", folder / "fmus"))
     prrr("ssp", "--out", str(folder / "system.ssp"), "--method", METHOD, "--fmu-dir", str(fmus), "--step", str(STEP))
-    prrr("demo", "--quiet", "--out-dir", str(folder / "prrr"), "--fmu-dir", str(fmus), "--step", str(STEP))
+    # libcosim holds each input over a step (it sets no input derivatives), so prrr's master
+    # runs with held inputs too.
+    prrr("demo", "--quiet", "--out-dir", str(folder / "prrr"), "--fmu-dir", str(fmus), "--step", str(STEP),
+         "--no-input-derivatives")
     return folder
 
 
