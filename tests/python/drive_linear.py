@@ -15,20 +15,52 @@ import numpy as np
 from drive_reference import DEFAULTS, lag
 
 
+def _rk4_step(x: np.ndarray, tau_ref: float, h: float, J: float, b: float, tc: float) -> np.ndarray:
+    """One integration step of the linearised plant x = (p, w, tau): the classic 4th-order
+    Runge-Kutta step of dp/dt = w, dw/dt = (tau - b w) / J with tau at its stages from the current
+    loop's exact solution tau(s) = tau_ref + (tau0 - tau_ref) exp(-s / T_c) at s = 0, h/2, h.
+    Without lag (T_c = 0) tau = tau_ref at every stage: the effort jumps to its reference at the
+    tick, and after the sample's first step tau0 = tau_ref already."""
+    p0, w0, tau0 = x
+    if tc > 0.0:
+        tau1 = tau0
+        tau_mid = tau_ref + (tau0 - tau_ref) * math.exp(-0.5 * h / tc)
+        tau_end = tau_ref + (tau0 - tau_ref) * math.exp(-h / tc)
+    else:
+        tau1 = tau_mid = tau_end = tau_ref
+
+    def a(w, tau):
+        return (tau - b * w) / J
+
+    k1 = (w0, a(w0, tau1))
+    k2 = (w0 + 0.5 * h * k1[1], a(w0 + 0.5 * h * k1[1], tau_mid))
+    k3 = (w0 + 0.5 * h * k2[1], a(w0 + 0.5 * h * k2[1], tau_mid))
+    k4 = (w0 + h * k3[1], a(w0 + h * k3[1], tau_end))
+    return np.array([
+        p0 + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]),
+        w0 + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]),
+        tau_end,
+    ])
+
+
+def _step_matrices(h: float, J: float, b: float, tc: float):
+    """(Phi, Gamma) of the step map x' = Phi x + Gamma tau_ref: the step is linear in (x, tau_ref),
+    so Phi's columns are the steps of the unit states with tau_ref = 0 and Gamma is the step of
+    x = 0 with tau_ref = 1. In closed form, with c = h b / J, e1 = exp(-h / (2 T_c)), e2 = e1^2,
+    P(c) = 1 - c + c^2/2 - c^3/6 + c^4/24 (the scheme's growth factor of w):
+    Phi[1, 1] = P(c), Phi[0, 1] = h (1 - c/2 + c^2/6 - c^3/24), Phi[2, 2] = e2 (1 without lag)."""
+    phi = np.column_stack([_rk4_step(e, 0.0, h, J, b, tc) for e in np.eye(3)])
+    gam = _rk4_step(np.zeros(3), 1.0, h, J, b, tc)
+    return phi, gam
+
+
 def _plant(p: dict):
     J = p["inertia"] + p["gear_ratio"] ** 2 * p["rotor_inertia"]
     ts = p["sample_time"]
     m = max(1, math.ceil(ts / p["internal_step"] * (1.0 - 1e-9)))
     h = ts / m
-    beta = lag(h, p["current_time_constant"])
     b = p["viscous_friction"]
-    # One integration step of x = (p, w, tau) with input tau_ref (semi-implicit Euler, exact lag).
-    phi = np.array([
-        [1.0, h * (1 - h * b / J), h * h / J * (1 - beta)],
-        [0.0, 1 - h * b / J, h / J * (1 - beta)],
-        [0.0, 0.0, 1 - beta],
-    ])
-    gam = np.array([h * h / J * beta, h / J * beta, beta])
+    phi, gam = _step_matrices(h, J, b, p["current_time_constant"])
     big_phi = np.linalg.matrix_power(phi, m)
     big_gam = sum(np.linalg.matrix_power(phi, i) @ gam for i in range(m))
     return J, ts, big_phi, big_gam

@@ -9,10 +9,15 @@ Per controller tick k at t_k = t0 + k T_s (inputs r, v_ff extrapolated with thei
   saturated = |u| > tau_max
   I        += e_w T_s unless saturated and e_w u >= 0
   tau_ref   = tau_cmd (the previous tick's command);  tau_cmd = clamp(u, +-tau_max)
-Per integration step h = T_s / M, M = ceil(T_s / internal_step):
-  tau      += beta (tau_ref - tau)                      beta = 1 - exp(-h / T_c)
-  w        += h (tau - load - b w - F_c tanh(w / w_s)) / J
-  p        += h w;  count = floor(p / q);  joint dragged by p beyond backlash / 2.
+  tau       = tau_ref at the tick when T_c = 0 (no current lag)
+Per integration step h = T_s / M, M = ceil(T_s / internal_step), the classic 4th-order
+Runge-Kutta step of (p, w) with a(w, tau) = (tau - load - b w - F_c tanh(w / w_s)) / J and tau
+from the current loop's exact solution tau(s) = tau0 + (1 - exp(-s / T_c)) (tau_ref - tau0):
+  tau_mid = tau(h/2), tau_end = tau(h)                  (both tau_ref when T_c = 0)
+  a1 = a(w, tau0);  w2 = w + h/2 a1;  a2 = a(w2, tau_mid);  w3 = w + h/2 a2
+  a3 = a(w3, tau_mid);  w4 = w + h a3;  a4 = a(w4, tau_end)
+  p += h/6 (w + 2 (w2 + w3) + w4);  w += h/6 (a1 + 2 (a2 + a3) + a4);  tau = tau_end
+  count = floor(p / q);  joint dragged by p beyond backlash / 2.
 J = inertia + gear_ratio^2 rotor_inertia, q = 2 pi / (gear_ratio encoder_counts).
 """
 
@@ -113,6 +118,7 @@ class Reference:
         self.h = self.ts / self.m
         self.alpha = lag(self.ts, p["velocity_filter_time"])
         self.beta = lag(self.h, p["current_time_constant"])
+        self.beta_half = lag(0.5 * self.h, p["current_time_constant"])
         self.pos = self.joint = p["initial_position"]
         self.w = self.integral = self.tau = self.tau_ref = self.tau_cmd = self.v_hat = 0.0
         self.saturated = False
@@ -137,12 +143,26 @@ class Reference:
         self.tau_ref = self.tau_cmd
         self.tau_cmd = min(max(u, -p["effort_limit"]), p["effort_limit"])
 
+    def acceleration(self, w: float, tau: float, load: float) -> float:
+        p = self.p
+        friction = p["viscous_friction"] * w + p["coulomb_friction"] * tanh(w * (1.0 / p["coulomb_velocity"]))
+        return (tau - load - friction) * (1.0 / self.J)
+
     def substep(self, load: float):
         p = self.p
-        self.tau += self.beta * (self.tau_ref - self.tau)
-        friction = p["viscous_friction"] * self.w + p["coulomb_friction"] * tanh(self.w * (1.0 / p["coulomb_velocity"]))
-        self.w += self.h * ((self.tau - load - friction) * (1.0 / self.J))
-        self.pos += self.h * self.w
+        h, w0, tau0 = self.h, self.w, self.tau
+        gap = self.tau_ref - tau0
+        tau_mid, tau_end = tau0 + self.beta_half * gap, tau0 + self.beta * gap
+        a1 = self.acceleration(w0, tau0, load)
+        w2 = w0 + 0.5 * h * a1
+        a2 = self.acceleration(w2, tau_mid, load)
+        w3 = w0 + 0.5 * h * a2
+        a3 = self.acceleration(w3, tau_mid, load)
+        w4 = w0 + h * a3
+        a4 = self.acceleration(w4, tau_end, load)
+        self.pos += h / 6.0 * (w0 + 2.0 * (w2 + w3) + w4)
+        self.w = w0 + h / 6.0 * (a1 + 2.0 * (a2 + a3) + a4)
+        self.tau = tau_end
         self.count = math.floor(self.pos / self.q)
         half = 0.5 * p["backlash"]
         if self.pos - self.joint > half:
@@ -158,6 +178,8 @@ class Reference:
             if self.n % self.m == 0:
                 tau = (self.n // self.m) * self.ts - t
                 self.tick(r + tau * (dr[0] + 0.5 * tau * dr[1]), vff + tau * (dvff[0] + 0.5 * tau * dvff[1]), tff, aff)
+                if self.p["current_time_constant"] == 0.0:
+                    self.tau = self.tau_ref  # an ideal current loop: the new reference at once
             self.substep(load)
             self.n += 1
 

@@ -79,6 +79,7 @@ def test_drive_follows_its_documented_discrete_equations(new_slave, name, seed):
     r, vff, load, tff, aff = p["initial_position"], 0.0, 0.0, 0.0, 0.0
     dr, dvff = (0.0, 0.0), (0.0, 0.0)
     saturated_steps = 0
+    counts = set()
     j = ref.J
     for k in range(STEPS):
         if k % 100 == 0:
@@ -104,15 +105,59 @@ def test_drive_follows_its_documented_discrete_equations(new_slave, name, seed):
         assert s.get1("encoder_count") == ref.count, f"step {k}"
         assert s.get1("saturated") is ref.saturated, f"step {k}"
         saturated_steps += ref.saturated
+        counts.add(ref.count)
         diverged = [(key, got[key], v) for key, v in expected.items() if not close(got[key], v)]
         assert not diverged, f"{p}: step {k}: {diverged}"
-    assert ref.count != math.floor(p["initial_position"] / ref.q), "the axis moved"
-    assert 0 < saturated_steps < 0.8 * STEPS, "both the saturated and the linear regime are met"
+    # The axis moved: over many counts (its end may be back in the first one by chance).
+    assert len(counts) > 10, counts
+    # Both regimes met: some steps saturated, and at least a tenth not (seed 1's coarse encoder,
+    # 6 mrad a count, keeps its loop saturated for 482 of the 600 steps).
+    assert 0 < saturated_steps < 0.9 * STEPS, "both the saturated and the linear regime are met"
 
 
 #: Linear regime: no Coulomb friction, an encoder of 2^31 counts per motor turn (quantum
 #: 6e-11 rad against amplitudes of 1e-3 rad), limits out of reach.
 LINEAR = {"coulomb_friction": 0.0, "encoder_counts": 2**31 - 1, "effort_limit": 1e6, "speed_limit": 1e6}
+
+
+def _expm(a: np.ndarray) -> np.ndarray:
+    """exp(a) by scaling and squaring a Taylor series (numpy has no expm; a is small here)."""
+    k = max(0, int(math.ceil(math.log2(max(np.abs(a).sum(axis=1).max(), 1e-300)))) + 4)
+    b = a / 2**k
+    term, out = np.eye(len(a)), np.eye(len(a))
+    for n in range(1, 30):
+        term = term @ b / n
+        out = out + term
+    for _ in range(k):
+        out = out @ out
+    return out
+
+
+@pytest.mark.parametrize("tc", [1e-4, 0.0])
+def test_the_linear_step_map_is_fourth_order_in_the_step(tc):
+    """drive_linear's one-step map (the Runge-Kutta step applied to the unit vectors) against
+    the exact flow of the linear plant dp/dt = w, J dw/dt = tau - b w, T_c dtau/dt = tau_ref - tau
+    (a matrix exponential; without lag tau = tau_ref): a local error of order h^5, so halving
+    h divides it by about 32, and the velocity's growth factor is the 4th-order Taylor
+    polynomial of exp(-h b / J)."""
+    from drive_linear import _step_matrices
+
+    J, b = 0.015, 2.0  # b/J = 133 /s, stiffer than the default's, so the error is above rounding
+    if tc > 0.0:
+        flow = np.array([[0, 1, 0, 0], [0, -b / J, 1 / J, 0], [0, 0, -1 / tc, 1 / tc], [0, 0, 0, 0.0]])
+    else:
+        flow = np.array([[0, 1, 0, 0], [0, -b / J, 0, 1 / J], [0, 0, 0, 0], [0, 0, 0, 0.0]])
+    errors = []
+    for h in [2.5e-4 / 3, 2.5e-4 / 6]:
+        phi, gam = _step_matrices(h, J, b, tc)
+        exact = _expm(flow * h)
+        if tc == 0.0:
+            exact[2, 2], exact[2, 3] = 0.0, 1.0  # the effort is its reference
+        errors.append(np.abs(np.column_stack([phi, gam]) - exact[:3]).max())
+        c = h * b / J
+        assert phi[1, 1] == pytest.approx(1 - c + c**2 / 2 - c**3 / 6 + c**4 / 24, rel=1e-15)
+    assert 0 < errors[1] < errors[0] / 24, errors
+    assert errors[0] / 40 < errors[1], errors
 
 
 @pytest.mark.parametrize("name", DRIVE)

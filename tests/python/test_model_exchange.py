@@ -162,27 +162,28 @@ def drive_rows(me, times):
     return me[first], me[last]
 
 
-def drive_deviation(name, stop, internal_step=1e-4, me_interval=1e-3, **me_options):
-    """max |ME - CS| / range(CS) per output over (0, stop] (CS with `internal_step`), and the
-    ME result. fmpy's first ME row is after the start time's event (tick 0), so the comparison
-    starts at the first output time."""
+def drive_deviation(name, stop, internal_step=1e-4, me_interval=1e-3, start=None, **me_options):
+    """max |ME - CS| / range(CS) per output over (0, stop] (CS with `internal_step`; both with
+    DRIVE_START and `start`), the ME result and the ranges. fmpy's first ME row is after the start time's
+    event (tick 0), so the comparison starts at the first output time."""
+    start = dict(DRIVE_START, **(start or {}))
     cs = simulate(
         name, fmi_type="CoSimulation", output=DRIVE_OUTPUTS, stop_time=stop, output_interval=1e-3,
-        start_values=dict(DRIVE_START, internal_step=internal_step),
+        start_values=dict(start, internal_step=internal_step),
     )  # fmt: skip
     me = simulate(
         name, fmi_type="ModelExchange", output=DRIVE_OUTPUTS + ["controller_ticks"], stop_time=stop,
-        output_interval=me_interval, start_values=DRIVE_START, **me_options,
+        output_interval=me_interval, start_values=start, **me_options,
     )  # fmt: skip
     cs = cs[1:]
     before, after = drive_rows(me, cs["time"])
-    deviation = {}
+    deviation, spans = {}, {}
     for o in DRIVE_OUTPUTS:
         got = (after if o in AFTER_TICK else before)[o]
-        span = float(np.ptp(cs[o]))
+        span = spans[o] = float(np.ptp(cs[o]))
         assert span > 0, o
         deviation[o] = float(np.max(np.abs(got - cs[o]))) / span
-    return deviation, me
+    return deviation, me, spans
 
 
 def drive_report(label, deviation):
@@ -191,32 +192,54 @@ def drive_report(label, deviation):
 
 @pytest.mark.parametrize("name", DRIVE)
 def test_the_drive_me_cvode_run_follows_its_cs_run_within_2_percent(name):
-    """Over the default experiment (2 s). CS integrates with semi-implicit Euler, first order in
-    its step: with the default internal_step (3 steps per sample, 83 us) the torque's transient
-    out of saturation is 2.1 % of its range off the CVode solution (the command 2.3 %), a quarter of the step
-    (10 per sample) brings every output within 0.7 %: the difference is CS's integration error,
-    and ME is the limit it converges to."""
+    """Over the default experiment (2 s). CS integrates with the classic Runge-Kutta method
+    (4th order): at the default internal_step (3 steps per sample, 83 us) every output is within
+    0.09 % of its range of the CVode solution (torque 0.075 %, torque_command 0.081 %), and a
+    quarter of the step (10 per sample) leaves about as much (0.074 %, 0.053 %): what remains is
+    not the integration but the encoder. A state that differs by a hair reads a count
+    (0.96 urad) differently at some tick near a count boundary, which moves the command by
+    K_v (k_p + alpha / T_s) q = 0.019 N.m; the largest differences are one or two such counts.
+
+    With a 2^28-count encoder (a quantum 2000 times finer; 0.5 rad still fits Int32) that floor
+    falls away and the integration error shows: at 3 steps per sample 2.7e-5 of the range in
+    torque and torque_command (about a thirtieth of the above), 1.8e-6 in the positions, at 6 steps
+    3.4e-7 and 2.2e-8, a factor of 79 and 84 for half the step (every output 57 to 85): faster
+    than the asymptotic 2^4 = 16 of a 4th-order method, the step being close to T_c = 0.1 ms."""
     md = read_model_description(str(fmu_file(name)))
     stop = float(md.defaultExperiment.stopTime)
     cvode = dict(solver="CVode", relative_tolerance=1e-9)
-    coarse, me = drive_deviation(name, stop, **cvode)
+    coarse, me, span = drive_deviation(name, stop, **cvode)
     drive_report(f"{name} CVode vs CS internal_step 1e-4 over (0, {stop}] s", coarse)
-    fine, _ = drive_deviation(name, stop, internal_step=2.5e-5, **cvode)
+    fine, _, _ = drive_deviation(name, stop, internal_step=2.5e-5, **cvode)
     drive_report(f"{name} CVode vs CS internal_step 2.5e-5 over (0, {stop}] s", fine)
     for o in DRIVE_OUTPUTS:
-        assert fine[o] < 0.02 and coarse[o] < 0.025, (o, fine[o], coarse[o])
-        # First order: a quarter of the step, about a quarter of the difference.
-        assert fine[o] < 0.5 * coarse[o], (o, fine[o], coarse[o])
+        assert coarse[o] < 0.02 and fine[o] < 0.02, (o, coarse[o], fine[o])
+    # The encoder floor: position_meas at most one count apart, the command by a few counts'
+    # worth of the velocity estimate and the position error.
+    q, ts, alpha = 2 * math.pi / (50 * 131072), 2.5e-4, 1 - math.exp(-1)
+    one_count = 0.015 * 500 * (125 + alpha / ts) * q
+    for run in coarse, fine:
+        assert run["position_meas"] * span["position_meas"] <= 1.0001 * q
+        assert run["torque_command"] * span["torque_command"] < 3 * one_count, (run, one_count)
     # One time event per controller tick: ticks at 0, Ts, ..., stop (the last one included).
-    ts = 2.5e-4
     assert me["controller_ticks"][-1] == round(stop / ts) + 1
+    # Without that floor, the order of the integration: half the step, at least 2^4 less.
+    fine_encoder = dict(start=dict(encoder_counts=2**28), solver="CVode", relative_tolerance=1e-10)
+    m3, _, _ = drive_deviation(name, stop, internal_step=ts / 3, **fine_encoder)
+    drive_report(f"{name} 2^28 counts, CVode vs CS 3 steps per sample", m3)
+    m6, _, _ = drive_deviation(name, stop, internal_step=ts / 6, **fine_encoder)
+    drive_report(f"{name} 2^28 counts, CVode vs CS 6 steps per sample", m6)
+    for o in DRIVE_OUTPUTS:
+        assert m6[o] < m3[o] / 16, (o, m3[o], m6[o])
+    for o in "torque", "torque_command", "velocity_estimate":
+        assert m3[o] < 0.1 * coarse[o], (o, m3[o], coarse[o])
 
 
 @pytest.mark.parametrize("name", DRIVE)
 def test_the_drive_me_euler_run_follows_its_cs_run(name):
     # fmpy's Euler takes one step per output interval (or up to the next event): 10 us.
     euler = dict(solver="Euler", step_size=1e-5, me_interval=1e-5)
-    deviation, _ = drive_deviation(name, 0.1, internal_step=1e-5, **euler)
+    deviation, _, _ = drive_deviation(name, 0.1, internal_step=1e-5, **euler)
     drive_report(f"{name} Euler 10 us vs CS internal_step 1e-5 over (0, 0.1] s", deviation)
     for o, d in deviation.items():
         assert d < 0.02, (o, d)

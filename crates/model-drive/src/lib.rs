@@ -417,7 +417,7 @@ pub const ENTRY: ModelEntry = ModelEntry {
             file: "README.txt",
             contents: README,
         }],
-        documentation: "A position-controlled servo axis (docs/drives.md of the prrr project derives the equations and defaults). Connect a joint setpoint of the manipulator (theta1..3 in rad with axis_kind = 0, or delta in m with axis_kind = 1) to position_ref, its rate (theta1_dot.., delta_dot) to velocity_ff, the joint's inverse-dynamics effort to load_torque (and to torque_ff to feed it forward), and position_meas back to the manipulator's measured-joint input. The manipulator reports each theta in (-pi, pi]: give rotary joints position_modulo = 2*pi so that a setpoint crossing the wrap is followed the short way.\n\nPlant at the joint: J dw/dt = torque - load_torque - viscous_friction w - coulomb_friction tanh(w / coulomb_velocity), J = inertia + gear_ratio^2 rotor_inertia; torque follows the controller's command through a first-order current loop (current_time_constant) one sample later. Encoder on the motor: joint_quantum = 2 pi / (gear_ratio encoder_counts). Controller every sample_time (ticks at t0 + k sample_time): velocity estimated from encoder count differences, first-order filtered (velocity_filter_time); P position loop with velocity_ff, speed_limit, PI velocity loop (gain J velocity_bandwidth, integral_time) with conditional-integration anti-windup, plus torque_ff + J acceleration_ff, limited to effort_limit. The plant is integrated with ceil(sample_time / internal_step) semi-implicit Euler steps per sample. With FMI 2, position_ref and velocity_ff are extrapolated inside a communication step with the derivatives (order 1 and 2) set by fmi2SetRealInputDerivatives, valid for the next doStep only; otherwise they are held. One doStep performs at most 1000000 integration steps; a longer communication step returns Discard with a message, before anything changes, so that the master can retry with a smaller step.\n\nAxis quantities carry no unit attribute because one model serves rad (rotary) and m (linear); their descriptions name both. Suggested parameters for the prismatic axis: axis_kind 1, inertia 0.5 kg, gear_ratio 628.3 rad/m, rotor_inertia 6.6e-6 kg.m2, viscous_friction 20 N.s/m, coulomb_friction 5 N, coulomb_velocity 0.002 m/s, effort_limit 500 N, speed_limit 1 m/s.",
+        documentation: "A position-controlled servo axis (docs/drives.md of the prrr project derives the equations and defaults). Connect a joint setpoint of the manipulator (theta1..3 in rad with axis_kind = 0, or delta in m with axis_kind = 1) to position_ref, its rate (theta1_dot.., delta_dot) to velocity_ff, the joint's inverse-dynamics effort to load_torque (and to torque_ff to feed it forward), and position_meas back to the manipulator's measured-joint input. The manipulator reports each theta in (-pi, pi]: give rotary joints position_modulo = 2*pi so that a setpoint crossing the wrap is followed the short way.\n\nPlant at the joint: J dw/dt = torque - load_torque - viscous_friction w - coulomb_friction tanh(w / coulomb_velocity), J = inertia + gear_ratio^2 rotor_inertia; torque follows the controller's command through a first-order current loop (current_time_constant) one sample later. Encoder on the motor: joint_quantum = 2 pi / (gear_ratio encoder_counts). Controller every sample_time (ticks at t0 + k sample_time): velocity estimated from encoder count differences, first-order filtered (velocity_filter_time); P position loop with velocity_ff, speed_limit, PI velocity loop (gain J velocity_bandwidth, integral_time) with conditional-integration anti-windup, plus torque_ff + J acceleration_ff, limited to effort_limit. The plant is integrated with ceil(sample_time / internal_step) equal steps per sample of the classic 4th-order Runge-Kutta method, the torque at its stages from the current loop's exact solution. With FMI 2, position_ref and velocity_ff are extrapolated inside a communication step with the derivatives (order 1 and 2) set by fmi2SetRealInputDerivatives, valid for the next doStep only; otherwise they are held. One doStep performs at most 1000000 integration steps; a longer communication step returns Discard with a message, before anything changes, so that the master can retry with a smaller step.\n\nAxis quantities carry no unit attribute because one model serves rad (rotary) and m (linear); their descriptions name both. Suggested parameters for the prismatic axis: axis_kind 1, inertia 0.5 kg, gear_ratio 628.3 rad/m, rotor_inertia 6.6e-6 kg.m2, viscous_friction 20 N.s/m, coulomb_friction 5 N, coulomb_velocity 0.002 m/s, effort_limit 500 N, speed_limit 1 m/s.",
         model_exchange: Some(model_exchange::INTERFACE),
     },
     create,
@@ -452,8 +452,14 @@ struct Params {
     h: f64,
     /// Velocity filter factor α = 1 − exp(−T_s/T_f) (1 without filter).
     alpha: f64,
-    /// Current-loop factor β = 1 − exp(−h/T_c) over one integration step (1 without lag).
+    /// Current-loop factor β = 1 − exp(−h/T_c) over one integration step (1 without lag):
+    /// τ(h) = τ0 + β·(τ_ref − τ0), the loop's exact solution at the end of the step.
     beta: f64,
+    /// The same over half a step, 1 − exp(−h/(2·T_c)) (1 without lag): τ at the midpoint
+    /// stages of the Runge–Kutta step.
+    beta_half: f64,
+    /// h/6, the weight of the Runge–Kutta step's stage sum.
+    h_sixth: f64,
     /// 1/T_c of the current loop, 0 without lag (Model Exchange's dτ/dt = (τ_ref − τ)/T_c).
     inv_current_time_constant: f64,
     quantum: f64,
@@ -519,6 +525,8 @@ impl Params {
             h,
             alpha: lag_factor(ts, v.get(vr::VELOCITY_FILTER_TIME)),
             beta: lag_factor(h, v.get(vr::CURRENT_TIME_CONSTANT)),
+            beta_half: lag_factor(0.5 * h, v.get(vr::CURRENT_TIME_CONSTANT)),
+            h_sixth: h / 6.0,
             inv_current_time_constant: match v.get(vr::CURRENT_TIME_CONSTANT) {
                 tc if tc > 0.0 => 1.0 / tc,
                 _ => 0.0,
@@ -536,7 +544,11 @@ impl Params {
 
     /// The explicit fixed-step scheme is stable and chatter-free only if the friction slope is
     /// resolved by the integration step, and the sampled loops only if their gains are resolved
-    /// by the sample time.
+    /// by the sample time. For the friction, z = −h·(b + F_c/ω_s)/J is the step's eigenvalue on
+    /// the real axis: the classic Runge–Kutta step multiplies the velocity deviation by
+    /// R(z) = 1 + z + z²/2 + z³/6 + z⁴/24, which is positive for every real z (no sign
+    /// flipping: no chatter) and below 1 down to z ≈ −2.785 (forward Euler's limit is −2), so
+    /// the bound |z| ≤ 0.5 keeps a wide margin (R(−0.5) = 0.6068 against e^(−0.5) = 0.6065).
     fn check(&self) -> Result<(), ModelError> {
         let friction_slope =
             self.h * (self.viscous + self.coulomb / self.coulomb_velocity) / self.inertia;
@@ -849,14 +861,29 @@ impl Drive {
         self.effort_cmd = demand.clamp(-p.limit, p.limit);
     }
 
-    /// One integration step h between ticks: the current loop exactly (its reference is
-    /// constant between ticks), then semi-implicit Euler, the velocity with the new effort
-    /// first, the position with the new velocity; then the encoder and the backlash.
+    /// One integration step h between ticks: the classic 4th-order Runge–Kutta step of
+    /// (p, ω) with dp/dt = ω and dω/dt = [`acceleration`] (Model Exchange's right-hand side),
+    /// the effort at each stage taken from the current loop's exact solution
+    /// τ(s) = τ_ref + (τ0 − τ_ref)·e^(−s/T_c) at s = 0, h/2, h (its reference is constant
+    /// between ticks; without lag τ = τ_ref throughout, set at the tick); then the encoder and
+    /// the backlash at the new position.
     #[inline]
     fn substep(&mut self, p: &Params, load: f64) {
-        self.effort += p.beta * (self.effort_ref - self.effort);
-        self.velocity += p.h * acceleration(p, self.velocity, self.effort, load);
-        self.motor_position += p.h * self.velocity;
+        let (h, half) = (p.h, 0.5 * p.h);
+        let (w0, tau0) = (self.velocity, self.effort);
+        let gap = self.effort_ref - tau0;
+        let tau_mid = tau0 + p.beta_half * gap;
+        let tau_end = tau0 + p.beta * gap;
+        let a1 = acceleration(p, w0, tau0, load);
+        let w2 = w0 + half * a1;
+        let a2 = acceleration(p, w2, tau_mid, load);
+        let w3 = w0 + half * a2;
+        let a3 = acceleration(p, w3, tau_mid, load);
+        let w4 = w0 + h * a3;
+        let a4 = acceleration(p, w4, tau_end, load);
+        self.motor_position += p.h_sixth * (w0 + 2.0 * (w2 + w3) + w4);
+        self.velocity = w0 + p.h_sixth * (a1 + 2.0 * (a2 + a3) + a4);
+        self.effort = tau_end;
         self.count = recount(self.count, self.motor_position, p.quantum, p.inv_quantum);
         let half_gap = 0.5 * p.backlash;
         let slack = self.motor_position - self.joint_position;
@@ -1019,6 +1046,11 @@ impl Model for Drive {
                 let time = self.start_time + (self.steps / p.substeps) as f64 * p.ts;
                 let (r, vff) = u.setpoint(time);
                 self.tick(&p, r, vff, &u);
+                if p.inv_current_time_constant == 0.0 {
+                    // An ideal current loop: the effort is the new reference from the tick on
+                    // (as Model Exchange sets its state there).
+                    self.effort = self.effort_ref;
+                }
                 self.ticks = self.steps / p.substeps + 1;
             }
             self.substep(&p, u.load);
