@@ -193,9 +193,9 @@ fn backlash_separates_joint_from_motor() {
     );
 }
 
-#[test]
-fn linear_axis_uses_metres_per_count() {
-    let linear: Vec<(u32, f64)> = prrr::models::drive::LINEAR_AXIS
+/// The prismatic axis's parameters (`LINEAR_AXIS`) as (value reference, value).
+fn linear_axis() -> Vec<(u32, f64)> {
+    prrr::models::drive::LINEAR_AXIS
         .iter()
         .map(|&(name, x)| {
             let v = prrr::models::drive::VARIABLES
@@ -203,7 +203,12 @@ fn linear_axis_uses_metres_per_count() {
                 .find(|v| v.name == name);
             (v.expect(name).vr, x)
         })
-        .collect();
+        .collect()
+}
+
+#[test]
+fn linear_axis_uses_metres_per_count() {
+    let linear = linear_axis();
     let mut d = drive(&linear, &[(vr::AXIS_KIND.vr(), 1)]);
     // A 10 mm lead: 2 pi / 0.01 motor rad per metre, 2^17 counts per motor turn.
     let q = get(&mut d, vr::JOINT_QUANTUM.vr());
@@ -367,27 +372,35 @@ fn in_position(d: &mut Instance) -> bool {
 }
 
 /// in_position: the error within the window (default one joint-error quantum of the paper,
-/// 0.1° rotary, 10 µm linear) and the estimated velocity below position_gain · window.
+/// 0.1° rotary, 10 µm linear) and the estimated velocity below position_gain · window. The
+/// linear axis is the prismatic one (`LINEAR_AXIS`, a 76 nm quantum): with the rotary gear and
+/// encoder a count (0.96 µm) moves the velocity estimate by more than the 1.25 mm/s bound, so
+/// an axis hunting by a count at rest would drop out of position at every count change.
 #[test]
 fn in_position_holds_within_the_paper_s_joint_error_once_settled() {
-    let linear = [(vr::AXIS_KIND.vr(), 1)];
-    for (ints, window) in [
-        (&[][..], std::f64::consts::PI / 1800.0),
-        (&linear[..], 1e-5),
+    let linear = linear_axis();
+    for (params, ints, window) in [
+        (&[][..], &[][..], std::f64::consts::PI / 1800.0),
+        (&linear[..], &[(vr::AXIS_KIND.vr(), 1)][..], 1e-5),
     ] {
-        let mut d = drive(&[], ints);
+        let mut d = drive(params, ints);
         assert!(in_position(&mut d), "at rest on the setpoint");
-        set(&mut d, vr::POSITION_REF.vr(), 1.5 * window);
-        assert!(!in_position(&mut d), "1.5 windows away");
-        let mut seen_moving_inside = false;
+        set(&mut d, vr::POSITION_REF.vr(), 3.0 * window);
+        assert!(!in_position(&mut d), "3 windows away");
+        let (mut seen_moving_inside, mut last_out) = (false, 0);
+        let mut k = 0;
         run(&mut d, 1e-3, 300, |d| {
             let error = get(d, vr::FOLLOWING_ERROR.vr()).abs();
             let speed = get(d, vr::VELOCITY_ESTIMATE.vr()).abs();
             let inside = error <= window && speed <= 125.0 * window;
             assert_eq!(in_position(d), inside, "error {error:e}, speed {speed:e}");
             seen_moving_inside |= error <= window && !inside;
+            k += 1;
+            if !inside {
+                last_out = k;
+            }
         });
-        assert!(in_position(&mut d), "settled");
+        assert!(last_out < 200, "settled: in position over the last 100 ms");
         assert!(
             seen_moving_inside,
             "passing the window too fast is not in position"
