@@ -107,15 +107,18 @@ def test_libcosim_couples_the_manipulator_to_a_drive_like_a_hand_written_master(
     drive.initialize(
         initial_position=theta1_0, position_ref=manipulator.get1("theta1"), velocity_ff=manipulator.get1("theta1_dot")
     )
-    for _ in range(round(end / step)):
+    # libcosim's clock counts integer nanoseconds: t_k = k * ns / 1e9 and h = t_(k+1) - t_k, not
+    # a summed float time (whose last bits, through theta1_dot, flip an encoder count at some
+    # tick). With its times, the same numbers bit for bit.
+    ns = round(step * 1e9)
+    for k in range(round(end / step)):
         theta1, rate = manipulator.get("theta1", "theta1_dot")
         drive.set(position_ref=theta1, velocity_ff=rate)
-        manipulator.step(step)
-        drive.step(step)
+        t0, t1 = k * ns / 1e9, (k + 1) * ns / 1e9
+        manipulator.time = drive.time = t0
+        manipulator.step(t1 - t0)
+        drive.step(t1 - t0)
 
-    # libcosim hands the drive the manipulator's outputs at its integer-nanosecond times, which
-    # differ from fmpy's summed times in the last bit (theta1_dot by ~1e-17); the drive's sampled
-    # loop on a 2^17-count motor encoder carries that to ~1e-9 relative over 1 s: rtol 1e-8.
-    np.testing.assert_allclose(run.reals("drive", "position", "velocity", "following_error"),
-                               drive.get("position", "velocity", "following_error"), rtol=1e-8, atol=1e-15)  # fmt: skip
+    np.testing.assert_array_equal(run.reals("drive", "position", "velocity", "following_error"),
+                                  drive.get("position", "velocity", "following_error"))  # fmt: skip
     assert abs(drive.get1("position") - manipulator.get1("theta1")) < 0.05  # the axis really follows
