@@ -1,9 +1,26 @@
 """The FMUs in rust-fmi's simulator `fmi-sim`, a third importer beside fmpy and our own: Model
 Exchange (its forward Euler) and Co-Simulation for every FMU that declares them, both FMI
-versions, over the default experiment, against fmpy's Co-Simulation run at the same times.
+versions, over the default experiment, against fmpy's Co-Simulation run at the same times; the
+drive's Model Exchange also against fmpy's own forward Euler at the same step.
 
 `scripts/setup` installs `fmi-sim` into `.tools/bin/` (pinned version); `FMI_SIM` names another
 executable. A missing `fmi-sim` fails the test with that hint instead of skipping it.
+
+What fmi-sim 0.7.0 does in Model Exchange (its crates.io source, rust-fmi commit 7481e98:
+fmi-sim/src/sim/me.rs `SimMe::main_loop`, src/sim/mod.rs `SimHandleEvents::handle_events` and
+`impl_sim_default_initialize`, src/sim/solver/euler.rs; the same code on rust-fmi's main branch):
+- one forward-Euler step from the current time to the earlier of the next output point
+  (t0 + n * `--output-interval`) and the FMU's nextEventTime, which it meets exactly; `--step` and
+  `-n` are not read in Model Exchange (nor in Co-Simulation, whose step is the output interval);
+- per step: GetContinuousStates, GetContinuousStateDerivatives, SetContinuousStates,
+  GetEventIndicators, then SetTime to the new time and CompletedIntegratorStep;
+- at a time, state or step event it records the outputs (the left limit, before EnterEventMode),
+  iterates UpdateDiscreteStates (FMI 2: NewDiscreteStates) until no update is needed, and records
+  them again after EnterContinuousTimeMode: two rows at each event's time, the one before and the
+  one after (`-d`, documented as adding the left limits, changes nothing). At the start time it
+  writes only the row after initialisation's event iteration;
+- a state event is a sign change of an indicator between two steps (no root finding); the
+  previous indicators start at 0, so positive indicators make the first step a state event.
 """
 
 from __future__ import annotations
@@ -51,10 +68,15 @@ def float_outputs(md) -> list[str]:
     return [v.name for v in md.modelVariables if v.causality == "output" and v.type in ("Real", "Float64")]
 
 
-def last_rows_at(times: np.ndarray, wanted: np.ndarray) -> np.ndarray:
-    """Index of the last row at each wanted time (after an event there), or -1 where none is."""
-    index = np.searchsorted(times, wanted + 1e-9, side="right") - 1
-    ok = (index >= 0) & (np.abs(times[np.maximum(index, 0)] - wanted) < 1e-9)
+def rows_at(times: np.ndarray, wanted: np.ndarray, first: bool = False) -> np.ndarray:
+    """Index of the last row at each wanted time (after an event there), or the first (before
+    it) with `first`; -1 where none is."""
+    if first:
+        index = np.searchsorted(times, wanted - 1e-9, side="left")
+    else:
+        index = np.searchsorted(times, wanted + 1e-9, side="right") - 1
+    index = np.clip(index, 0, len(times) - 1)
+    ok = np.abs(times[index] - wanted) < 1e-9
     return np.where(ok, index, -1)
 
 
@@ -69,20 +91,25 @@ def starts(name: str) -> dict[str, float]:
     return STARTS[name.split("-")[0]]
 
 
-def init_values(name: str) -> list[str]:
-    return [a for k, v in starts(name).items() for a in ("--init-values", f"{k}={v!r}")]
+def init_values(values: dict[str, float]) -> list[str]:
+    return [a for k, v in values.items() for a in ("--init-values", f"{k}={v!r}")]
 
 
-def compare(name: str, got: dict[str, np.ndarray], tolerance: float, only=None) -> float:
+def compare(name: str, got: dict[str, np.ndarray], tolerance: float, only=None, before=False, **cs_starts) -> float:
     """The largest difference, relative to each output's range, between `got` and fmpy's CS run
-    at the times both have; asserts it is within `tolerance`."""
+    at the times both have; asserts it is within `tolerance`. `got`'s row at each time is the
+    last one there (after an event), or with `before` the first one (before the event), at the
+    times after the start (whose only row follows initialisation's event iteration). `cs_starts`
+    override the CS run's start values."""
     md = read_model_description(str(fmu_file(name)))
     experiment = md.defaultExperiment
     step = float(experiment.stepSize)
     stop = float(experiment.stopTime)
     cs = fmpy.simulate_fmu(str(fmu_file(name)), validate=False, fmi_type="CoSimulation", step_size=step,
-                           output_interval=step, stop_time=stop, start_values=starts(name))
-    at = last_rows_at(got["time"], cs["time"])
+                           output_interval=step, stop_time=stop, start_values=dict(starts(name), **cs_starts))
+    if before:
+        cs = cs[1:]
+    at = rows_at(got["time"], cs["time"], first=before)
     common = at >= 0
     assert common.sum() > 0.9 * len(cs), f"{name}: only {common.sum()} of {len(cs)} CS times in fmi-sim's output"
     worst = 0.0
@@ -111,7 +138,7 @@ def compare(name: str, got: dict[str, np.ndarray], tolerance: float, only=None) 
 def test_fmi_sim_co_simulation_equals_fmpy(name, tmp_path):
     md = read_model_description(str(fmu_file(name)))
     step = str(md.defaultExperiment.stepSize)
-    got = run_fmi_sim(name, "co-simulation", tmp_path / "cs.csv", "--step", step, "-n", "0", *init_values(name))
+    got = run_fmi_sim(name, "co-simulation", tmp_path / "cs.csv", "--output-interval", step, *init_values(starts(name)))
     worst = compare(name, got, 1e-12)
     print(f"{name}: fmi-sim CS against fmpy CS: {worst:.2e} of the range")
 
@@ -120,31 +147,90 @@ def test_fmi_sim_co_simulation_equals_fmpy(name, tmp_path):
 SAMPLED = {"velocity_estimate", "torque_command"}
 
 
-def run_model_exchange(name, tmp_path, only=None):
+def euler_step(md) -> float:
+    """fmi-sim's Euler step, its output interval: the communication step for the manipulator,
+    which has no states (exact), a hundredth of it for the drive (its current lag's time
+    constant is 0.1 ms)."""
+    step = float(md.defaultExperiment.stepSize)
+    return step / 100 if md.numberOfContinuousStates else step
+
+
+def run_model_exchange(name, tmp_path, *extra):
     md = read_model_description(str(fmu_file(name)))
     if md.modelExchange is None:
         pytest.fail(f"{name} does not declare Model Exchange", pytrace=False)
-    # fmi-sim's forward Euler steps from output point to output point (and to each time
-    # event): at the communication step for the manipulator, which has no states (exact), and at
-    # a hundredth of it for the drive (its current lag's time constant is 0.1 ms), whose ME must
-    # follow its own CS integration within 2 % of each output's range.
-    step = float(md.defaultExperiment.stepSize)
-    euler = step / 100 if md.numberOfContinuousStates else step
-    got = run_fmi_sim(name, "model-exchange", tmp_path / "me.csv", "--step", repr(euler), "--output-interval",
-                      repr(euler), *init_values(name))
-    tolerance = 0.02 if md.numberOfContinuousStates else 1e-9
-    worst = compare(name, got, tolerance, only)
-    print(f"{name}: fmi-sim ME (Euler, h = {euler:g} s) against fmpy CS: {worst:.2e} of the range")
+    return run_fmi_sim(name, "model-exchange", tmp_path / "me.csv", "--output-interval", repr(euler_step(md)), *extra)
 
 
 @pytest.mark.parametrize("name", ALL_FMUS)
 def test_fmi_sim_model_exchange_follows_co_simulation(name, tmp_path):
-    run_model_exchange(name, tmp_path, only=lambda output: output not in SAMPLED)
+    """Within 2 % of each output's range for the drive, whose ME must follow its own CS
+    integration (Euler 10 us against CS's semi-implicit Euler 25 us), 1e-9 for the manipulator.
+    The outputs that change at the drive's ticks are the next test's."""
+    md = read_model_description(str(fmu_file(name)))
+    got = run_model_exchange(name, tmp_path, *init_values(starts(name)))
+    tolerance = 0.02 if md.numberOfContinuousStates else 1e-9
+    worst = compare(name, got, tolerance, only=lambda output: output not in SAMPLED)
+    print(f"{name}: fmi-sim ME (Euler, h = {euler_step(md):g} s) against fmpy CS: {worst:.2e} of the range")
 
 
-@pytest.mark.xfail(strict=True, reason="known, open: in fmi-sim's ME run the drive's tick-sampled outputs "
-                   "differ from CS (velocity_estimate 3.5 %, torque_command 58 % of the range) while fmpy's ME "
-                   "run agrees within 2.3 %")
 @pytest.mark.parametrize("name", DRIVE)
 def test_fmi_sim_model_exchange_tick_sampled_outputs(name, tmp_path):
-    run_model_exchange(name, tmp_path, only=lambda output: output in SAMPLED)
+    """The outputs that change only at a tick, like with like: CS's value at a communication
+    point t precedes the tick at t (the next doStep starts with it), and so does fmi-sim's first
+    row at t (recorded before EnterEventMode); its last row there follows the tick. Within 1 % of
+    the range (measured 0.48 % velocity_estimate, 0.84 % torque_command; fmi-sim's after-tick
+    rows are 3.5 % and 58 % off, the latter at t = 0, where CS shows the state before tick 0 and
+    fmi-sim only the one after it). The difference is CS's integration error, first order in
+    its internal step: with 4 times the step (100 us) it is more than twice as large."""
+    got = run_model_exchange(name, tmp_path, *init_values(starts(name)))
+    worst = compare(name, got, 0.01, only=SAMPLED.__contains__, before=True)
+    coarse = compare(name, got, 0.03, only=SAMPLED.__contains__, before=True, internal_step=1e-4)
+    assert worst < 0.5 * coarse, (worst, coarse)
+    print(f"{name}: fmi-sim ME before each tick against fmpy CS: {worst:.2e} of the range (CS at 100 us: {coarse:.2e})")
+
+
+# The drive's ME in fmpy's forward Euler at fmi-sim's step: the same method in another
+# importer, so the same numbers up to rounding, before and after each event. With a backlash
+# (2 mrad of play) whose contact switches by state events; 0.5 s holds the transient and both
+# contact changes.
+EULER_STARTS = {"position_ref": 0.5, "load_torque": 0.4, "backlash": 0.002}
+EULER_STOP = 0.5
+
+
+def event_times(t: np.ndarray) -> np.ndarray:
+    """The times with two rows (before and after an event)."""
+    return np.unique(t[1:][np.diff(t) == 0])
+
+
+@pytest.mark.parametrize("name", DRIVE)
+def test_fmi_sim_model_exchange_equals_fmpy_euler(name, tmp_path):
+    md = read_model_description(str(fmu_file(name)))
+    h = euler_step(md)
+    got = run_model_exchange(name, tmp_path, "-f", repr(EULER_STOP), *init_values(EULER_STARTS))
+    fp = fmpy.simulate_fmu(str(fmu_file(name)), validate=False, fmi_type="ModelExchange", solver="Euler", step_size=h,
+                           output_interval=h, stop_time=EULER_STOP, start_values=EULER_STARTS)
+    # Events: one at every tick (t0 + k Ts, k >= 1; the start's is initialisation's), the
+    # contact changes, and fmi-sim's first step (its previous indicators start at 0).
+    ts = 2.5e-4
+    ticks = np.arange(1, round(EULER_STOP / ts) + 1) * ts
+    mine, theirs = event_times(got["time"]), event_times(np.asarray(fp["time"]))
+    assert np.all(np.min(np.abs(mine[:, None] - ticks[None, :]), axis=0) < 1e-12), "a tick without an event"
+    contacts = [t for t in theirs if np.min(np.abs(ticks - t)) > 1e-12]
+    assert len(contacts) >= 2, f"{name}: the backlash's contact changed {len(contacts)} times"
+    np.testing.assert_allclose(mine, np.sort(np.r_[theirs, h]), rtol=0, atol=1e-12)
+    # Each output, before and after each event, at every millisecond and the start.
+    times = np.arange(0, round(EULER_STOP / 1e-3) + 1) * 1e-3
+    worst = {}
+    for first in (True, False):
+        a, b = rows_at(got["time"], times, first), rows_at(np.asarray(fp["time"]), times, first)
+        assert np.all(a >= 0) and np.all(b >= 0)
+        for output in float_outputs(md):
+            reference = np.asarray(fp[output], dtype=float)
+            scale = max(np.ptp(reference), 1e-12)
+            error = np.max(np.abs(got[output][a] - reference[b])) / scale
+            worst[output] = max(worst.get(output, 0.0), error)
+    report = ", ".join(f"{k} {e:.1e}" for k, e in worst.items())
+    print(f"{name}: fmi-sim ME against fmpy Euler (h = {h:g} s): {report}")
+    for output, error in worst.items():
+        assert error <= 1e-12, f"{name}.{output}: {error:.3g} of its range"
