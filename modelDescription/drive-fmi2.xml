@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="prrr drive: position-controlled servo axis" guid="c80213f2613bd40ecc9c4fb018b27b6a" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
+<fmiModelDescription fmiVersion="2.0" modelName="prrr drive: position-controlled servo axis" guid="cbaa98215e8899b73242cf92a4c26c3c" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="2">
   <ModelExchange modelIdentifier="prrr_drive" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="prrr_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -182,13 +182,13 @@
   <ModelStructure>
     <Outputs>
       <Unknown index="4" dependencies=""/>
-      <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies=""/>
-      <Unknown index="7" dependencies=""/>
+      <Unknown index="5" dependencies="11"/>
+      <Unknown index="6" dependencies="6"/>
+      <Unknown index="7" dependencies="7"/>
       <Unknown index="8" dependencies="2"/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
+      <Unknown index="11" dependencies="11"/>
       <Unknown index="31" dependencies="2"/>
       <Unknown index="32" dependencies=""/>
       <Unknown index="33" dependencies=""/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="prrr drive: position-controlled servo axis" instantiationToken="9eb3185480efa66f950686861b11b1bf" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="prrr drive: position-controlled servo axis" instantiationToken="9a34cd39b2e42eb06be5a08d4de6bdc3" description="Servo axis for a joint of the redundant 3(P)RRR manipulator: geared motor and load inertia with viscous and Coulomb friction, load input, optional backlash, sampled cascaded P/PI controller with encoder velocity estimate, current-loop lag, computation delay, speed and effort limits, quantising motor encoder" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="prrr_drive" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="prrr_drive" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
@@ -81,13 +81,13 @@
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies=""/>
-    <Output valueReference="11" dependencies=""/>
-    <Output valueReference="12" dependencies=""/>
-    <Output valueReference="13" dependencies=""/>
+    <Output valueReference="11" dependencies="17"/>
+    <Output valueReference="12" dependencies="12"/>
+    <Output valueReference="13" dependencies="13"/>
     <Output valueReference="14" dependencies="1"/>
     <Output valueReference="15" dependencies=""/>
     <Output valueReference="16" dependencies=""/>
-    <Output valueReference="17" dependencies=""/>
+    <Output valueReference="17" dependencies="17"/>
     <Output valueReference="60" dependencies="1"/>
     <Output valueReference="61" dependencies=""/>
     <Output valueReference="62" dependencies=""/>

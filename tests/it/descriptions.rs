@@ -294,17 +294,27 @@ fn descriptions_are_sane_fmi_interfaces() {
                 initials,
                 expected_initial.iter().map(key).collect::<Vec<_>>()
             );
-            // Output dependencies name inputs only.
+            // Output dependencies name inputs and continuous states (the variables a
+            // derivative refers to), in ascending order.
+            let states: Vec<&String> = vars.iter().filter_map(|v| v.derivative.as_ref()).collect();
             for e in structure
                 .iter()
                 .filter(|e| e.name == "Output" || e.path.ends_with("Outputs"))
             {
-                for d in e.attrs["dependencies"].split_whitespace() {
+                let deps: Vec<u32> = e.attrs["dependencies"]
+                    .split_whitespace()
+                    .map(|d| d.parse().unwrap())
+                    .collect();
+                assert!(deps.windows(2).all(|w| w[0] < w[1]), "{deps:?}");
+                for d in deps.iter().map(u32::to_string) {
                     let dep = match version {
                         FmiVersion::Fmi2 => &vars[d.parse::<usize>().unwrap() - 1],
                         FmiVersion::Fmi3 => vars.iter().find(|v| v.vr.to_string() == d).unwrap(),
                     };
-                    assert_eq!(dep.causality, "input", "dependency {d}");
+                    assert!(
+                        dep.causality == "input" || states.contains(&&d),
+                        "dependency {d} is neither an input nor a state"
+                    );
                 }
             }
             let experiment = elements

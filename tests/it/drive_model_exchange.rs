@@ -398,3 +398,149 @@ fn derivatives_match_finite_differences_of_the_cs_integration() {
     }
     assert_eq!(checked, 9);
 }
+
+/// The states an output depends on, as `fmi3GetVariableDependencies` reports them (the model
+/// description's `dependencies`), against a perturbation: in Continuous-Time Mode each state
+/// is moved by a small amount through `fmi3SetContinuousStates`, and the outputs that change
+/// are exactly the ones declaring that state (no input moves).
+#[test]
+fn output_dependencies_on_states_match_perturbations() {
+    const STATES: [u32; 3] = [vr::MOTOR_POSITION.vr(), vr::VELOCITY.vr(), vr::TORQUE.vr()];
+    let f = me3();
+    let declared = |output: u32| -> Vec<u32> {
+        let mut n = 0usize;
+        assert_eq!(
+            unsafe { fmi3GetNumberOfVariableDependencies(f.inst, output, &mut n) },
+            OK
+        );
+        let (mut e, mut deps, mut ei, mut k) = (vec![0; n], vec![0; n], vec![0; n], vec![0; n]);
+        let status = unsafe {
+            fmi3GetVariableDependencies(
+                f.inst,
+                output,
+                e.as_mut_ptr(),
+                deps.as_mut_ptr(),
+                ei.as_mut_ptr(),
+                k.as_mut_ptr(),
+                n,
+            )
+        };
+        assert_eq!(status, OK);
+        deps.retain(|d| STATES.contains(d));
+        deps
+    };
+    unsafe {
+        f.set(vr::POSITION_REF.vr(), 0.5);
+        f.set(vr::LOAD_TORQUE.vr(), 0.4);
+        f.init(0.0, Some(1.0));
+        let mut flags = [false; 5];
+        let [a, b, c, d, e] = &mut flags;
+        let mut next = 0.0;
+        assert_eq!(
+            fmi3UpdateDiscreteStates(f.inst, a, b, c, d, e, &mut next),
+            OK
+        );
+        assert_eq!(fmi3EnterContinuousTimeMode(f.inst), OK);
+        let mut x = [0.0; 3];
+        assert_eq!(fmi3GetContinuousStates(f.inst, x.as_mut_ptr(), 3), OK);
+        let base = sample(&f);
+        for (i, state) in STATES.iter().enumerate() {
+            let mut moved = x;
+            moved[i] += 1e-3;
+            assert_eq!(fmi3SetContinuousStates(f.inst, moved.as_ptr(), 3), OK);
+            let now = sample(&f);
+            for (j, (name, output)) in OUTPUTS.iter().enumerate() {
+                let changed = now[j] != base[j];
+                let listed = declared(*output).contains(state);
+                assert_eq!(changed, listed, "{name} and state vr {state}");
+            }
+            assert_eq!(fmi3SetContinuousStates(f.inst, x.as_ptr(), 3), OK);
+        }
+    }
+}
+
+/// `fmi3GetDirectionalDerivative` in Continuous-Time Mode, w.r.t. each state and load_torque,
+/// of the state derivatives and the outputs: the analytic Jacobian against central differences
+/// of `fmi3GetContinuousStateDerivatives` and the outputs, at a moving point (ω = 0.4 ω_s, where
+/// the Coulomb friction's slope matters).
+#[test]
+fn directional_derivatives_wrt_states_match_central_differences() {
+    const KNOWNS: [u32; 4] = [
+        vr::MOTOR_POSITION.vr(),
+        vr::VELOCITY.vr(),
+        vr::TORQUE.vr(),
+        vr::LOAD_TORQUE.vr(),
+    ];
+    let unknowns: Vec<u32> = [
+        vr::DER_MOTOR_POSITION.vr(),
+        vr::DER_VELOCITY.vr(),
+        vr::DER_TORQUE.vr(),
+    ]
+    .into_iter()
+    .chain(OUTPUTS.iter().map(|(_, vr)| *vr))
+    .collect();
+    let f = me3();
+    // Evaluated at the point x with load `load`: the derivatives, then the outputs.
+    let eval = |x: &[f64; 3], load: f64| -> Vec<f64> {
+        let mut dx = [0.0; 3];
+        unsafe {
+            assert_eq!(f.set(vr::LOAD_TORQUE.vr(), load), OK);
+            assert_eq!(fmi3SetContinuousStates(f.inst, x.as_ptr(), 3), OK);
+            assert_eq!(
+                fmi3GetContinuousStateDerivatives(f.inst, dx.as_mut_ptr(), 3),
+                OK
+            );
+        }
+        dx.into_iter().chain(sample(&f)).collect()
+    };
+    unsafe {
+        f.set(vr::CURRENT_TIME_CONSTANT.vr(), 2e-4);
+        f.init(0.0, Some(1.0));
+        let mut flags = [false; 5];
+        let [a, b, c, d, e] = &mut flags;
+        let mut next = 0.0;
+        assert_eq!(
+            fmi3UpdateDiscreteStates(f.inst, a, b, c, d, e, &mut next),
+            OK
+        );
+        assert_eq!(fmi3EnterContinuousTimeMode(f.inst), OK);
+    }
+    let (x, load) = ([0.3, 0.4 * 0.01, 0.7], 0.2);
+    for (j, &known) in KNOWNS.iter().enumerate() {
+        let h = 1e-6 * if j == 1 { 0.01 } else { 1.0 };
+        let (mut up, mut down) = ((x, load), (x, load));
+        if j < 3 {
+            up.0[j] += h;
+            down.0[j] -= h;
+        } else {
+            up.1 += h;
+            down.1 -= h;
+        }
+        let (hi, lo) = (eval(&up.0, up.1), eval(&down.0, down.1));
+        eval(&x, load);
+        let mut analytic = vec![f64::NAN; unknowns.len()];
+        let status = unsafe {
+            fmi3GetDirectionalDerivative(
+                f.inst,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                &known,
+                1,
+                &1.0,
+                1,
+                analytic.as_mut_ptr(),
+                unknowns.len(),
+            )
+        };
+        assert_eq!(status, OK, "{:?}", f.messages());
+        for (i, &u) in unknowns.iter().enumerate() {
+            let numeric = (hi[i] - lo[i]) / (2.0 * h);
+            let scale = 1.0 + numeric.abs();
+            assert!(
+                (analytic[i] - numeric).abs() <= 1e-6 * scale,
+                "∂vr{u}/∂vr{known}: analytic {} vs central difference {numeric}",
+                analytic[i]
+            );
+        }
+    }
+}

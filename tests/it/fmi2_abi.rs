@@ -358,7 +358,7 @@ fn directional_derivatives_match_finite_differences() {
     assert_eq!(status, ERROR);
     assert!(contains(
         &fmu.errors(),
-        "unknown `inertia` is not an output"
+        "unknown `inertia` is not an output or state derivative"
     ));
 }
 

@@ -10,7 +10,7 @@ use std::sync::Mutex;
 
 use prrr::fmi::model::{
     ContinuousState, DefaultExperiment, EventUpdate, ModelContext, ModelEntry, ModelError,
-    ModelExchange, ModelInfo,
+    ModelExchange, ModelInfo, StateDependency,
 };
 use prrr::fmi::state::{self, Reader, StateError, Writer};
 use prrr::fmi::variables::{Causality, Decl};
@@ -55,6 +55,10 @@ const LAG: ModelEntry = ModelEntry {
                 depends_on: Some(Y_DEPENDS_ON),
             }],
             event_indicators: &[vr::Z.vr()],
+            output_dependencies: &[StateDependency {
+                output: vr::Y.vr(),
+                states: &[vr::Y.vr()],
+            }],
             needs_completed_integrator_step: false,
         }),
     },
@@ -160,6 +164,11 @@ fn descriptions_carry_the_state_its_derivative_and_the_indicator() {
         fmi2.contains("<Derivatives>\n      <Unknown index=\"6\" dependencies=\"5 2\"/>"),
         "{fmi2}"
     );
+    // The output y is the state: it depends on it (and on no input).
+    assert!(
+        fmi2.contains("<Outputs>\n      <Unknown index=\"5\" dependencies=\"5\"/>"),
+        "{fmi2}"
+    );
     let initial = &fmi2[fmi2.find("<InitialUnknowns>").unwrap()..];
     assert!(
         initial.contains("<Unknown index=\"5\"/>") && initial.contains("<Unknown index=\"6\"/>")
@@ -167,6 +176,7 @@ fn descriptions_carry_the_state_its_derivative_and_the_indicator() {
     // FMI 3: value references.
     assert!(fmi3.contains("derivative=\"4\""), "{fmi3}");
     assert!(fmi3.contains("<ContinuousStateDerivative valueReference=\"5\" dependencies=\"4 1\"/>"));
+    assert!(fmi3.contains("<Output valueReference=\"4\" dependencies=\"4\"/>"));
     assert!(fmi3.contains("<InitialUnknown valueReference=\"5\"/>"));
     assert!(fmi3.contains("<EventIndicator valueReference=\"6\"/>"));
     assert!(fmi3.contains("needsCompletedIntegratorStep=\"false\""));

@@ -14,7 +14,7 @@ use quick_xml::Writer;
 use sha2::{Digest, Sha256};
 
 use super::logger::Category;
-use super::model::{ModelExchange, ModelInfo};
+use super::model::{direct_dependencies, ModelExchange, ModelInfo};
 use super::units::Unit;
 use super::variables::{Causality, Initial, Start, VarType, Variability, Variable};
 
@@ -538,6 +538,18 @@ fn join<I: IntoIterator<Item = String>>(items: I) -> String {
     items.into_iter().collect::<Vec<_>>().join(" ")
 }
 
+/// An output's [`direct_dependencies`] as the `dependencies` attribute: keys (FMI 2 indices,
+/// FMI 3 value references) in ascending order.
+fn output_dependencies(
+    v: &Variable,
+    me: Option<&ModelExchange>,
+    key: impl Fn(u32) -> usize,
+) -> String {
+    let mut keys: Vec<usize> = direct_dependencies(v, me).into_iter().map(key).collect();
+    keys.sort_unstable();
+    join(keys.into_iter().map(|k| k.to_string()))
+}
+
 fn write_structure_fmi2(
     w: &mut Writer<Vec<u8>>,
     vars: &[Variable],
@@ -552,7 +564,7 @@ fn write_structure_fmi2(
     if !outputs.is_empty() {
         w.create_element("Outputs").write_inner_content(|w| {
             for (i, v) in &outputs {
-                let deps = join(v.depends_on.iter().map(|d| index(*d).to_string()));
+                let deps = output_dependencies(v, me, index);
                 element(
                     w,
                     "Unknown",
@@ -602,7 +614,7 @@ fn write_structure_fmi3(
     me: Option<&ModelExchange>,
 ) -> io::Result<()> {
     for v in vars.iter().filter(|v| v.causality == Causality::Output) {
-        let deps = join(v.depends_on.iter().map(|d| d.to_string()));
+        let deps = output_dependencies(v, me, |vr| vr as usize);
         element(
             w,
             "Output",

@@ -782,18 +782,31 @@ impl Instance {
         if let Err(s) = self.refresh(function) {
             return s;
         }
+        // Model Exchange adds the state derivatives as unknowns and the states as knowns (the
+        // Jacobian an implicit integrator asks for).
+        let states = self
+            .prepared()
+            .info()
+            .model_exchange
+            .map_or(&[][..], |me| me.continuous_states);
         for &u in unknowns {
             let v = match self.lookup(function, u, VarType::Float64) {
                 Ok(v) => v,
                 Err(s) => return s,
             };
-            if !matches!(
-                v.causality,
-                Causality::Output | Causality::CalculatedParameter
-            ) {
+            let derivative = states.iter().any(|s| s.derivative == u);
+            if !(derivative
+                || matches!(
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter
+                ))
+            {
                 return self.fail(
                     Status::Error,
-                    &format!("{function}: unknown `{}` is not an output", v.name),
+                    &format!(
+                        "{function}: unknown `{}` is not an output or state derivative",
+                        v.name
+                    ),
                 );
             }
         }
@@ -802,11 +815,12 @@ impl Instance {
                 Ok(v) => v,
                 Err(s) => return s,
             };
-            if !matches!(v.causality, Causality::Input | Causality::Parameter) {
+            let state = states.iter().any(|s| s.state == k);
+            if !(state || matches!(v.causality, Causality::Input | Causality::Parameter)) {
                 return self.fail(
                     Status::Error,
                     &format!(
-                        "{function}: known `{}` is not an input or parameter",
+                        "{function}: known `{}` is not an input, parameter or continuous state",
                         v.name
                     ),
                 );

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use super::logger::Logger;
 use super::state::{Reader, StateError, Writer};
 use super::values::Values;
-use super::variables::{ValueRef, Variable};
+use super::variables::{Causality, ValueRef, Variable};
 
 /// A model's behaviour. Implementations must not allocate in `step`/`evaluate` where avoidable:
 /// they run in the importer's hot loop.
@@ -43,7 +43,9 @@ pub trait Model: Send {
 
     /// The analytic partial derivative ∂`unknown`/∂`known` at the current point, for directional
     /// derivatives; `None` when the model cannot provide it (the call then fails with Error).
-    /// The layer only asks for outputs/calculated parameters w.r.t. inputs/parameters.
+    /// The layer only asks for outputs, calculated parameters and (Model Exchange) state
+    /// derivatives w.r.t. inputs, parameters and (Model Exchange) continuous states; in Model
+    /// Exchange `values` holds the states the importer set.
     fn partial_derivative(
         &self,
         values: &Values,
@@ -148,6 +150,29 @@ pub struct ContinuousState {
     pub depends_on: Option<&'static [ValueRef]>,
 }
 
+/// What variable `v` depends on directly, in ascending value references: for an output, the
+/// inputs its declaration names and, with Model Exchange, the continuous states the interface
+/// names for it; nothing for the others. The model description's `dependencies` and
+/// `fmi3GetVariableDependencies` both report this.
+pub fn direct_dependencies(v: &Variable, me: Option<&ModelExchange>) -> Vec<ValueRef> {
+    if v.causality != Causality::Output {
+        return Vec::new();
+    }
+    let states = me.into_iter().flat_map(|me| me.states_of_output(v.vr));
+    let mut deps: Vec<ValueRef> = v.depends_on.iter().copied().chain(states).collect();
+    deps.sort_unstable();
+    deps.dedup();
+    deps
+}
+
+/// An output that, in Model Exchange, depends directly on continuous states (beside the inputs its
+/// variable declares): the importer sets those states before it reads the output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateDependency {
+    pub output: ValueRef,
+    pub states: &'static [ValueRef],
+}
+
 /// A model's Model Exchange interface ([`ModelInfo::model_exchange`]): its continuous states in
 /// the order of the state vector, and its event indicators (Float64 locals) in the order of the
 /// indicator vector. A model without either still has a Model Exchange interface: every
@@ -157,16 +182,27 @@ pub struct ContinuousState {
 pub struct ModelExchange {
     pub continuous_states: &'static [ContinuousState],
     pub event_indicators: &'static [ValueRef],
+    /// The outputs that depend on continuous states, and on which (written into the outputs'
+    /// `dependencies` with their inputs); an output not listed depends on no state.
+    pub output_dependencies: &'static [StateDependency],
     /// The model uses [`Model::completed_integrator_step`] (FMI 3
     /// `needsCompletedIntegratorStep`, FMI 2 `completedIntegratorStepNotNeeded` negated).
     pub needs_completed_integrator_step: bool,
 }
 
 impl ModelExchange {
+    /// The continuous states output `output` depends on directly.
+    pub fn states_of_output(&self, output: ValueRef) -> impl Iterator<Item = ValueRef> + '_ {
+        self.output_dependencies
+            .iter()
+            .filter(move |d| d.output == output)
+            .flat_map(|d| d.states.iter().copied())
+    }
     /// No states, no indicators: outputs are functions of time, inputs and parameters.
     pub const STATELESS: ModelExchange = ModelExchange {
         continuous_states: &[],
         event_indicators: &[],
+        output_dependencies: &[],
         needs_completed_integrator_step: false,
     };
 }

@@ -9,7 +9,7 @@ use std::sync::OnceLock;
 
 use super::access::AccessTable;
 use super::description::{render, FmiVersion, Rendered};
-use super::model::{ModelEntry, ModelExchange, ModelInfo};
+use super::model::{direct_dependencies, ModelEntry, ModelExchange, ModelInfo};
 use super::values::Values;
 use super::variables::{
     check_table, Causality, TableError, ValueRef, VarType, Variability, Variable, TIME,
@@ -32,6 +32,8 @@ pub struct Prepared {
     /// The Float64 values the model computes (outputs, calculated parameters, locals): the ones
     /// the layer checks for finiteness after every call that computed them.
     pub computed_f64: Vec<ValueRef>,
+    /// Per variable (as `variables`), its [`direct_dependencies`].
+    dependencies: Vec<Vec<ValueRef>>,
 }
 
 impl Prepared {
@@ -66,6 +68,10 @@ impl Prepared {
                 })
                 .map(|v| v.vr)
                 .collect(),
+            dependencies: variables
+                .iter()
+                .map(|v| direct_dependencies(v, info.model_exchange.as_ref()))
+                .collect(),
             variables,
             by_vr,
         })
@@ -79,6 +85,14 @@ impl Prepared {
     pub fn variable(&self, vr: ValueRef) -> Option<&Variable> {
         let i = (*self.by_vr.get(vr as usize)?)?;
         Some(&self.variables[i as usize])
+    }
+
+    /// What the variable `vr` depends on directly (empty for non-outputs and unknown references).
+    pub fn dependencies(&self, vr: ValueRef) -> &[ValueRef] {
+        match self.by_vr.get(vr as usize) {
+            Some(Some(i)) => &self.dependencies[*i as usize],
+            _ => &[],
+        }
     }
 
     pub fn rendered(&self, version: FmiVersion) -> &Rendered {
@@ -135,7 +149,7 @@ impl Catalog {
 /// Checks a Model Exchange declaration against the table: states, derivatives and event
 /// indicators are distinct continuous Float64 variables the model computes or integrates
 /// (locals or outputs), derivatives and indicators never inputs; derivative dependencies name
-/// states or inputs; nominals are positive and finite.
+/// states or inputs, output dependencies outputs and states; nominals are positive and finite.
 pub fn check_model_exchange(
     model: &'static str,
     vars: &[Variable],
@@ -185,6 +199,24 @@ pub fn check_model_exchange(
                     s.derivative
                 ));
             }
+        }
+    }
+    for dep in me.output_dependencies {
+        if !find(dep.output).is_some_and(|v| v.causality == Causality::Output) {
+            return fail(format!(
+                "Model Exchange output dependency: vr {} is no output",
+                dep.output
+            ));
+        }
+        if let Some(&d) = dep
+            .states
+            .iter()
+            .find(|&&d| !me.continuous_states.iter().any(|x| x.state == d))
+        {
+            return fail(format!(
+                "output vr {} depends on vr {d}, which is no continuous state",
+                dep.output
+            ));
         }
     }
     Ok(())

@@ -1053,7 +1053,10 @@ impl Model for Drive {
         Ok(())
     }
 
-    fn partial_derivative(&self, _v: &Values, unknown: ValueRef, known: ValueRef) -> Option<f64> {
+    fn partial_derivative(&self, v: &Values, unknown: ValueRef, known: ValueRef) -> Option<f64> {
+        if let Some(p) = self.state_partial(v, unknown, known) {
+            return Some(p);
+        }
         let is_input = [
             vr::POSITION_REF,
             vr::VELOCITY_FF,

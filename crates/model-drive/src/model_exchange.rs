@@ -21,10 +21,11 @@
 //! negative (likewise down). The joint is continuous across each switch (the offset p − joint
 //! is kept, not reset to ±backlash/2).
 
-use prrr_fmi_export::model::{ContinuousState, EventUpdate, ModelExchange};
+use prrr_fmi_export::model::{ContinuousState, EventUpdate, ModelExchange, StateDependency};
+use prrr_fmi_export::variables::ValueRef;
 use prrr_fmi_export::{ModelError, Values};
 
-use super::{acceleration, count_of, floor, vr, Drive, Inputs, Params};
+use super::{acceleration, count_of, floor, tanh, vr, Drive, Inputs, Params};
 
 /// What each derivative depends on directly: ṗ on ω; ω̇ on ω, τ and load_torque; τ̇ on τ
 /// (its reference is a discrete state).
@@ -55,6 +56,26 @@ pub const INTERFACE: ModelExchange = ModelExchange {
         },
     ],
     event_indicators: &[vr::BACKLASH_CLOSING_UP.vr(), vr::BACKLASH_CLOSING_DOWN.vr()],
+    // The states are outputs themselves, and the joint behind the backlash follows the motor
+    // while in contact; the sampled outputs change only at events.
+    output_dependencies: &[
+        StateDependency {
+            output: vr::MOTOR_POSITION.vr(),
+            states: &[vr::MOTOR_POSITION.vr()],
+        },
+        StateDependency {
+            output: vr::POSITION.vr(),
+            states: &[vr::MOTOR_POSITION.vr()],
+        },
+        StateDependency {
+            output: vr::VELOCITY.vr(),
+            states: &[vr::VELOCITY.vr()],
+        },
+        StateDependency {
+            output: vr::TORQUE.vr(),
+            states: &[vr::TORQUE.vr()],
+        },
+    ],
     needs_completed_integrator_step: false,
 };
 
@@ -130,6 +151,84 @@ impl Drive {
             -1 => (free_up, -w),
             _ => (free_up, free_down),
         }
+    }
+
+    /// Model Exchange's Jacobian entries: ∂`unknown`/∂`known` for a state derivative as unknown
+    /// (w.r.t. states and inputs), or a state as known (outputs w.r.t. states); `None` for the
+    /// other pairs. ∂ṗ/∂ω = 1, ∂ω̇/∂ω = −(b + F_c·(1 − tanh²(ω/ω_s))/ω_s)/J, ∂ω̇/∂τ = 1/J,
+    /// ∂ω̇/∂τ_load = −1/J, ∂τ̇/∂τ = −1/T_c; the sampled parts hold between events, and the joint
+    /// follows the motor only in contact.
+    pub(super) fn state_partial(
+        &self,
+        v: &Values,
+        unknown: ValueRef,
+        known: ValueRef,
+    ) -> Option<f64> {
+        let (p_, w, tau, load) = (
+            vr::MOTOR_POSITION.vr(),
+            vr::VELOCITY.vr(),
+            vr::TORQUE.vr(),
+            vr::LOAD_TORQUE.vr(),
+        );
+        let states = [p_, w, tau];
+        let inputs = [
+            vr::POSITION_REF.vr(),
+            vr::VELOCITY_FF.vr(),
+            load,
+            vr::TORQUE_FF.vr(),
+            vr::ACCELERATION_FF.vr(),
+        ];
+        let derivatives = [
+            vr::DER_MOTOR_POSITION.vr(),
+            vr::DER_VELOCITY.vr(),
+            vr::DER_TORQUE.vr(),
+        ];
+        let known_state = states.contains(&known);
+        if derivatives.contains(&unknown) {
+            // W.r.t. parameters: not provided.
+            if !(known_state || inputs.contains(&known)) {
+                return None;
+            }
+        } else if !known_state {
+            return None;
+        }
+        let read;
+        let params = match &self.params {
+            Some((params, _)) => params,
+            None => {
+                read = Params::read(v);
+                &read
+            }
+        };
+        let one = |yes: bool| if yes { 1.0 } else { 0.0 };
+        Some(if unknown == derivatives[0] {
+            one(known == w)
+        } else if unknown == derivatives[1] {
+            if known == w {
+                let th = tanh(self.velocity * params.inv_coulomb_velocity);
+                let slope = params.coulomb * (1.0 - th * th) * params.inv_coulomb_velocity;
+                -(params.viscous + slope) * params.inv_inertia
+            } else if known == tau {
+                params.inv_inertia
+            } else if known == load {
+                -params.inv_inertia
+            } else {
+                0.0
+            }
+        } else if unknown == derivatives[2] {
+            if known == tau {
+                -params.inv_current_time_constant
+            } else {
+                0.0
+            }
+        } else if unknown == known {
+            // An output that is the state itself.
+            1.0
+        } else if unknown == vr::POSITION.vr() && known == p_ {
+            one(self.exchange && self.contact != 0)
+        } else {
+            0.0
+        })
     }
 
     /// The contact mode after an event (see [`Drive::backlash_indicators`]).

@@ -26,7 +26,7 @@ use crate::logger::{Logger, Sink};
 use crate::registry::Catalog;
 use crate::resources::fmi3_resource_dir;
 use crate::status::Status;
-use crate::variables::{Causality, ValueRef};
+use crate::variables::ValueRef;
 
 /// Getting values (FMI 3 allows it already in Instantiated).
 const GET: ModeMask = I | N | S | T | E | C;
@@ -279,13 +279,13 @@ fn refuse_instantiation(
 
 /// The declared direct dependencies of `vr` (outputs only; others have none).
 fn dependencies(inst: &Instance, function: &str, vr: ValueRef) -> Result<&'static [u32], Status> {
-    match inst.prepared().variable(vr) {
+    let prepared = inst.prepared();
+    match prepared.variable(vr) {
         None => Err(inst.fail(
             Status::Error,
             &format!("{function}: unknown value reference {vr}"),
         )),
-        Some(v) if v.causality == Causality::Output => Ok(v.depends_on),
-        Some(_) => Ok(&[]),
+        Some(_) => Ok(prepared.dependencies(vr)),
     }
 }
 

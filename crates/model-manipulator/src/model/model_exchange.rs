@@ -24,6 +24,7 @@ use crate::variables::vr;
 pub const INTERFACE: ModelExchange = ModelExchange {
     continuous_states: &[] as &[ContinuousState],
     event_indicators: &[],
+    output_dependencies: &[],
     needs_completed_integrator_step: true,
 };
 
