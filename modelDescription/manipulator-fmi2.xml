@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="prrr manipulator: redundant 3(P)RRR with switching patterns" guid="d7199f4112f32392fa3da6c4244d1373" description="Kinematically redundant planar 3(P)RRR parallel manipulator: inverse and forward kinematics, Jacobians, kappa/eta/gamma, eq 14 pose-error bounds and optimised switching patterns of the prismatic actuator" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="prrr manipulator: redundant 3(P)RRR with switching patterns" guid="1386489b9ba4a8c3830b03c00b95b89d" description="Kinematically redundant planar 3(P)RRR parallel manipulator: inverse and forward kinematics, Jacobians, kappa/eta/gamma, eq 14 pose-error bounds and optimised switching patterns of the prismatic actuator" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="prrr_manipulator" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="prrr_manipulator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -511,6 +511,9 @@
     </ScalarVariable>
     <ScalarVariable name="m_carriage" valueReference="269" description="Mass moved with delta: carriage, A1 bearing, motor and gear of chain 1" causality="parameter" variability="fixed">
       <Real unit="kg" min="0.0" max="10000.0" start="6.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="in_position_poll" valueReference="280" description="Model Exchange: while the trajectory waits at a corner or switch end (wait_in_position), the in-position condition is checked at time events this far apart" causality="parameter" variability="fixed">
+      <Real unit="s" displayUnit="ms" min="1e-6" max="1.0" start="0.001"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

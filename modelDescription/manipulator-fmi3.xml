@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="prrr manipulator: redundant 3(P)RRR with switching patterns" instantiationToken="280954e81a32a4e6eafb515e8437c5c7" description="Kinematically redundant planar 3(P)RRR parallel manipulator: inverse and forward kinematics, Jacobians, kappa/eta/gamma, eq 14 pose-error bounds and optimised switching patterns of the prismatic actuator" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="prrr manipulator: redundant 3(P)RRR with switching patterns" instantiationToken="5ab229ed654f559cff2b2d63e8999c10" description="Kinematically redundant planar 3(P)RRR parallel manipulator: inverse and forward kinematics, Jacobians, kappa/eta/gamma, eq 14 pose-error bounds and optimised switching patterns of the prismatic actuator" generationTool="prrr 0.1.0" version="0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="prrr_manipulator" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="true"/>
   <CoSimulation modelIdentifier="prrr_manipulator" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="2" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
@@ -216,6 +216,7 @@
     <Float64 name="x_platform_com" valueReference="267" description="Platform centre of mass in the platform frame, x (default: centroid of B&apos;1 B&apos;2 B&apos;3)" causality="parameter" variability="fixed" declaredType="Length" start="0.0"/>
     <Float64 name="y_platform_com" valueReference="268" description="Platform centre of mass in the platform frame, y" causality="parameter" variability="fixed" declaredType="Length" start="-0.11547005383792515"/>
     <Float64 name="m_carriage" valueReference="269" description="Mass moved with delta: carriage, A1 bearing, motor and gear of chain 1" causality="parameter" variability="fixed" declaredType="Mass" min="0.0" max="10000.0" start="6.0"/>
+    <Float64 name="in_position_poll" valueReference="280" description="Model Exchange: while the trajectory waits at a corner or switch end (wait_in_position), the in-position condition is checked at time events this far apart" causality="parameter" variability="fixed" declaredType="Time" min="1e-6" max="1.0" start="0.001"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="20" dependencies="1 2 3 4"/>

@@ -844,8 +844,13 @@ fn declared_dependencies_equal_the_observed_ones() {
             let names = |s: &BTreeSet<u32>| s.iter().map(name).collect::<Vec<_>>();
             let empty = BTreeSet::new();
             let mut wrong = Vec::new();
+            // Co-Simulation's knowns are the inputs: the continuous states that Model Exchange
+            // outputs also declare are checked by perturbing the states in Model Exchange
+            // (drive_model_exchange.rs).
+            let known_vrs: BTreeSet<u32> = knowns.iter().map(|k| k.vr).collect();
             for out in &outputs {
-                let want = &d3[&out.vr];
+                let want: BTreeSet<u32> = d3[&out.vr].intersection(&known_vrs).copied().collect();
+                let want = &want;
                 let got = direct.get(&out.vr).unwrap_or(&empty);
                 // `singular` changes only on a set of measure zero (exactly at a singularity):
                 // no perturbation reaches it, so only "observed ⊆ declared" is checked for it.

@@ -594,3 +594,128 @@ fn a_switch_request_is_handled_in_event_mode() {
         .iter()
         .any(|m| m.contains("by an instance of the other interface")));
 }
+
+fn set_bool3(inst: *mut c_void, vr: u32, x: bool) {
+    assert_eq!(unsafe { fmi3SetBoolean(inst, &vr, 1, &x, 1) }, OK);
+}
+
+fn set_f64(inst: *mut c_void, vr: u32, x: f64) {
+    assert_eq!(unsafe { fmi3SetFloat64(inst, &vr, 1, &x, 1) }, OK);
+}
+
+/// The in-position handshake in Model Exchange. The importer's joints are off by 2 Δθ / 2 Δδ
+/// except once the trajectory has waited `SETTLE` at a switch end: the FMU holds the schedule
+/// at each switch end (a time event), re-checks every `in_position_poll` by time events and
+/// releases at the first check at least `SETTLE` after the hold began, so every wait is
+/// ⌈SETTLE/poll⌉ polls. While held the pose stands; outside holds the pose is the free
+/// trajectory's (a Co-Simulation run without handshake) at t − wait_time.
+#[test]
+fn the_in_position_handshake_holds_at_switch_ends_in_event_mode() {
+    const POLL: f64 = 1e-3;
+    const SETTLE: f64 = 0.0125;
+    let expected_wait = (SETTLE / POLL).ceil() * POLL;
+    let stop = manipulator().info().default_experiment.stop_time;
+    let me = Me3::new(manipulator()).unwrap();
+    set_bool3(me.inst, vr::USE_MEASURED.vr(), true);
+    set_f64(me.inst, vr::IN_POSITION_POLL.vr(), POLL);
+    me.init();
+    let free = Fmu3::of(manipulator(), None);
+    free.init(0.0, None);
+    let joints = [
+        vr::THETA[0].vr(),
+        vr::THETA[1].vr(),
+        vr::THETA[2].vr(),
+        vr::DELTA.vr(),
+    ];
+    let measured = [
+        vr::THETA_MEAS[0].vr(),
+        vr::THETA_MEAS[1].vr(),
+        vr::THETA_MEAS[2].vr(),
+        vr::DELTA_MEAS.vr(),
+    ];
+    let off = [
+        2.0 * 0.1f64.to_radians(),
+        2.0 * 0.1f64.to_radians(),
+        2.0 * 0.1f64.to_radians(),
+        2e-5,
+    ];
+    let pose = [vr::X.vr(), vr::Y.vr(), vr::PHI.vr(), vr::DELTA.vr()];
+    let waiting = |me: &Me3| {
+        let mut w = false;
+        assert_eq!(
+            unsafe { fmi3GetBoolean(me.inst, &vr::WAITING.vr(), 1, &mut w, 1) },
+            OK
+        );
+        w
+    };
+    // The joints the importer reports at t: the setpoints, off unless settled.
+    let report = |me: &Me3, settled: bool| {
+        let q = me.get(&joints);
+        for i in 0..4 {
+            set_f64(
+                me.inst,
+                measured[i],
+                q[i] + if settled { 0.0 } else { off[i] },
+            );
+        }
+    };
+    report(&me, false);
+    let mut next = me.event_iteration();
+    unsafe { assert_eq!(fmi3EnterContinuousTimeMode(me.inst), OK) };
+    let (mut hold_start, mut held_pose): (Option<f64>, Vec<f64>) = (None, Vec::new());
+    let (mut waits, mut last_total, mut free_time, mut compared) = (Vec::new(), 0.0, 0.0, 0);
+    let h = 1e-4;
+    let mut t = 0.0;
+    while t < stop {
+        t = (t + h).min(stop);
+        while let Some(te) = next.filter(|&te| te <= t) {
+            unsafe { assert_eq!(fmi3SetTime(me.inst, te), OK) };
+            report(&me, hold_start.is_some_and(|s| te - s >= SETTLE - 1e-12));
+            unsafe { assert_eq!(fmi3EnterEventMode(me.inst), OK) };
+            next = me.event_iteration();
+            unsafe { assert_eq!(fmi3EnterContinuousTimeMode(me.inst), OK) };
+            let total = me.get(&[vr::WAIT_TIME.vr()])[0];
+            match (hold_start, waiting(&me)) {
+                (None, true) => {
+                    hold_start = Some(te);
+                    held_pose = me.get(&pose);
+                    assert!(next.is_some_and(|n| (n - te - POLL).abs() < 1e-12), "polls");
+                }
+                (Some(_), false) => {
+                    waits.push(total - last_total);
+                    last_total = total;
+                    hold_start = None;
+                }
+                _ => {}
+            }
+        }
+        unsafe { assert_eq!(fmi3SetTime(me.inst, t), OK) };
+        let now = me.get(&pose);
+        if hold_start.is_some() {
+            assert_eq!(now, held_pose, "the pose stands while held, t = {t}");
+            continue;
+        }
+        // The free trajectory at the schedule's time t − wait_time.
+        let schedule = t - me.get(&[vr::WAIT_TIME.vr()])[0];
+        if schedule > free_time {
+            assert_eq!(free.step(free_time, schedule - free_time), OK);
+            free_time = schedule;
+        }
+        for (i, &vr) in pose.iter().enumerate() {
+            let d = (now[i] - free.get(vr)).abs();
+            assert!(
+                d < 1e-9,
+                "vr {vr} at t = {t}: ME {} vs free {}",
+                now[i],
+                free.get(vr)
+            );
+        }
+        compared += 1;
+    }
+    eprintln!("ME handshake: waits {waits:?} (expected {expected_wait} each), {compared} samples");
+    assert!(waits.len() >= 2, "{waits:?}");
+    for w in &waits {
+        assert!((w - expected_wait).abs() < 1e-9, "{waits:?}");
+    }
+    assert!(compared > 1000);
+}

@@ -40,6 +40,8 @@ pub struct Config {
     pub wait_in_position: bool,
     /// Longest wait at one corner or switch end [s].
     pub in_position_timeout: f64,
+    /// Model Exchange: the interval of the in-position checks while the trajectory waits.
+    pub in_position_poll: f64,
     pub compute_nonlinear: bool,
     /// Link, platform and carriage masses for the robot loads `tau*`, `f_delta`.
     pub mass: MassProperties,
@@ -143,6 +145,7 @@ impl Config {
             use_true: v.get(vr::USE_TRUE),
             wait_in_position: v.get(vr::WAIT_IN_POSITION),
             in_position_timeout: v.get(vr::IN_POSITION_TIMEOUT),
+            in_position_poll: v.get(vr::IN_POSITION_POLL),
             mass,
             compute_nonlinear: v.get(vr::COMPUTE_NONLINEAR),
             mode: WorkingMode(branches),

@@ -11,6 +11,10 @@
 //! there (it waits the rest of that step, less than one communication step); a wait longer
 //! than `in_position_timeout` is given up with a warning, so a drive that never settles cannot
 //! stop the trajectory.
+//!
+//! In Model Exchange the decisions are taken in Event Mode instead: the switch ends are time
+//! events already, a held schedule is re-checked at time events `in_position_poll` apart, and
+//! the wait is the time since the hold began ([`Handshake::catch_up`]).
 
 use prrr_fmi_export::persistent;
 
@@ -64,6 +68,16 @@ impl Handshake {
     /// The schedule is held at a switch end.
     pub fn waiting(&self) -> bool {
         self.held.is_some()
+    }
+
+    /// Model Exchange, at an event at `elapsed`: the wait since the schedule was held is the
+    /// time since it reached its switch end, `elapsed − delay − end` (no step sizes involved).
+    pub fn catch_up(&mut self, elapsed: f64) {
+        if let Some(end) = self.held {
+            let waited = (elapsed - self.delay - end).max(self.waited_here);
+            self.total += waited - self.waited_here;
+            self.waited_here = waited;
+        }
     }
 
     /// One communication step from `elapsed` = t − start over `h`: releases a held schedule

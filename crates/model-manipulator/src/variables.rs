@@ -653,4 +653,14 @@ prrr_fmi_export::variables! {
         "Mass moved with delta: carriage, A1 bearing, motor and gear of chain 1",
         6.0,
     );
+    // ---- Parameters: Model Exchange.
+    @ 280
+    IN_POSITION_POLL: f64 = Decl::float64(
+        "in_position_poll",
+        Parameter,
+        "Model Exchange: while the trajectory waits at a corner or switch end (wait_in_position), the in-position condition is checked at time events this far apart",
+    )
+    .start(1e-3)
+    .range(1e-6, 1.0)
+    .unit(&units::S);
 }

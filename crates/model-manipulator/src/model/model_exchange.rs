@@ -15,7 +15,10 @@
 use prrr_fmi_export::model::{ContinuousState, EventUpdate, ModelExchange};
 use prrr_fmi_export::{Logger, ModelError, Values};
 
-use super::{DeltaSource, Follow, Manipulator, Ready, Schedule, Switch, TrapezoidalMove};
+use super::{
+    in_position, DeltaSource, Follow, Manipulator, Ready, Schedule, Switch, TrapezoidalMove,
+};
+use crate::handshake::Released;
 use crate::timeline::{MotionLimits, Timeline};
 use crate::variables::vr;
 
@@ -163,6 +166,7 @@ impl Manipulator {
     ) -> Result<EventUpdate, ModelError> {
         self.rebuild_after_restore(v);
         let t = v.time();
+        let poll = self.handshake_event(v, t, log);
         let Some(Ready { config, schedule }) = &self.ready else {
             return Err(ModelError::error(
                 "the manipulator is not configured (its initialization failed)",
@@ -170,8 +174,13 @@ impl Manipulator {
         };
         let (latched, next) = match schedule {
             Schedule::Timeline(timeline) => {
-                let (latched, next) = trajectory_event(timeline, t - self.start_time);
-                (latched, next.map(|n| n + self.start_time))
+                // On the schedule's clock (which stands while the handshake holds it).
+                let clock = self.handshake.clock(t - self.start_time);
+                let (latched, next) = trajectory_event(timeline, clock);
+                match poll {
+                    Some(poll) => (latched, Some(t + poll)),
+                    None => (latched, next.map(|n| t + (n - clock))),
+                }
             }
             Schedule::Follow => {
                 if config.delta_source == DeltaSource::Switched {
@@ -191,6 +200,49 @@ impl Manipulator {
             next_event_time: next.filter(|&n| n > t),
             ..EventUpdate::default()
         })
+    }
+
+    /// The in-position handshake in Event Mode (trajectory mode with `use_measured` and
+    /// `wait_in_position`): the schedule is held at a switch end reached now, released once
+    /// the measured joints are in position (checked at once, then every `in_position_poll`)
+    /// or after `in_position_timeout`. Returns the poll interval while it holds.
+    fn handshake_event(&mut self, v: &mut Values, t: f64, log: &Logger) -> Option<f64> {
+        let Some(Ready {
+            config,
+            schedule: Schedule::Timeline(_),
+        }) = &self.ready
+        else {
+            return None;
+        };
+        if !(config.use_measured && config.wait_in_position) {
+            return None;
+        }
+        // The setpoints at t on the current clock: what the joints must reach.
+        self.update(v, t, None);
+        let Some(Ready {
+            config,
+            schedule: Schedule::Timeline(timeline),
+        }) = &self.ready
+        else {
+            return None;
+        };
+        let elapsed = t - self.start_time;
+        self.handshake.catch_up(elapsed);
+        // A switch end announced as this event is reached now, up to the event time's rounding.
+        let reach = EVENT_TOLERANCE * elapsed.abs().max(1.0);
+        let timeout = config.in_position_timeout;
+        for h in [reach, 0.0] {
+            let released =
+                self.handshake
+                    .step(timeline, elapsed, h, || in_position(config, v), timeout);
+            if let Released::TimedOut(waited) = released {
+                log.warning(&format!(
+                    "t = {t} s: the joints were not in position after waiting {waited} s \
+                     (in_position_timeout); the trajectory goes on"
+                ));
+            }
+        }
+        self.handshake.waiting().then_some(config.in_position_poll)
     }
 
     /// [`Model::completed_integrator_step`](prrr_fmi_export::Model::completed_integrator_step):
