@@ -1,16 +1,27 @@
-//! `prrr simulate FMU`: run an FMU (FMI 2.0 or 3.0 co-simulation) and write its outputs.
+//! `prrr simulate FMU`: run an FMU (FMI 2.0 or 3.0, Co-Simulation or Model Exchange) and write
+//! its outputs.
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 
+use crate::harness::model_exchange::{self, ModelExchangeOptions, SolverKind};
 use crate::harness::simulation::{self, SimulationOptions, SimulationResult};
 use crate::harness::{Fmu, HarnessError, Logging, Result};
 
-/// Simulate an FMU from start to stop with a fixed communication step.
+/// Which FMI interface runs the FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum InterfaceArg {
+    /// Co-Simulation: the FMU integrates itself, one doStep per output step.
+    Cs,
+    /// Model Exchange: prrr integrates the states and handles the events.
+    Me,
+}
+
+/// Simulate an FMU from start to stop, recording its outputs every step.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// The .fmu archive (or an unpacked FMU directory).
@@ -36,6 +47,19 @@ pub struct SimulateArgs {
     /// Turn the FMU's debug logging on and print its messages to stderr.
     #[arg(long)]
     pub log: bool,
+    /// The interface: cs (the FMU steps itself) or me (prrr integrates it).
+    #[arg(long, value_enum, default_value = "cs")]
+    pub interface: InterfaceArg,
+    /// Model Exchange integrator: euler (fixed step) or dopri5 (adaptive).
+    #[arg(long, value_parser = clap::value_parser!(SolverKind))]
+    pub solver: Option<SolverKind>,
+    /// Model Exchange: euler's step, dopri5's largest step [s] (default: euler the output step).
+    #[arg(long)]
+    pub solver_step: Option<f64>,
+    /// Model Exchange: dopri5's relative tolerance (default: DefaultExperiment tolerance, else
+    /// 1e-6; absolute: rtol × each state's nominal).
+    #[arg(long)]
+    pub rtol: Option<f64>,
 }
 
 /// Runs the command; errors are printed to stderr and give a failing exit code.
@@ -68,7 +92,41 @@ fn simulate(args: SimulateArgs) -> Result<()> {
             Logging::Off
         },
     };
-    let result = simulation::simulate(&fmu, &options)?;
+    let me_options = [
+        ("--solver", args.solver.is_some()),
+        ("--solver-step", args.solver_step.is_some()),
+        ("--rtol", args.rtol.is_some()),
+    ];
+    let result = match args.interface {
+        InterfaceArg::Cs => {
+            if let Some((flag, _)) = me_options.iter().find(|(_, given)| *given) {
+                return Err(HarnessError::InvalidArgument(format!(
+                    "{flag} is a Model Exchange option: add --interface me"
+                )));
+            }
+            simulation::simulate(&fmu, &options)?
+        }
+        InterfaceArg::Me => {
+            let me = ModelExchangeOptions {
+                solver: args.solver.unwrap_or_default(),
+                solver_step: args.solver_step,
+                rtol: args.rtol,
+                ..ModelExchangeOptions::default()
+            };
+            let run = model_exchange::simulate(&fmu, &options, &me)?;
+            let s = run.statistics;
+            eprintln!(
+                "note: Model Exchange with {}: {} steps, {} time events, {} state events, {} \
+                 step events",
+                me.solver.name(),
+                s.steps,
+                s.time_events,
+                s.state_events,
+                s.step_events
+            );
+            run.result
+        }
+    };
     for note in &result.notes {
         eprintln!("note: {note}");
     }

@@ -18,6 +18,27 @@ pub enum StepOutcome {
     Terminated { at: f64 },
 }
 
+/// What a Model Exchange event update reported (FMI 2 `fmi2EventInfo`, FMI 3 the out arguments
+/// of `fmi3UpdateDiscreteStates`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EventInfo {
+    /// FMI 2 `newDiscreteStatesNeeded`, FMI 3 `discreteStatesNeedUpdate`: iterate again.
+    pub discrete_states_need_update: bool,
+    pub terminate_simulation: bool,
+    pub nominals_of_continuous_states_changed: bool,
+    pub values_of_continuous_states_changed: bool,
+    /// The next time event, if the FMU announced one.
+    pub next_event_time: Option<f64>,
+}
+
+/// What `CompletedIntegratorStep` reported.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct IntegratorStep {
+    /// A step event: the FMU asks for Event Mode now.
+    pub enter_event_mode: bool,
+    pub terminate_simulation: bool,
+}
+
 /// One FMI version's calls on one instance. Slice lengths are checked by the caller.
 pub(crate) trait Backend: Send {
     fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<()>;
@@ -71,6 +92,21 @@ pub(crate) trait Backend: Send {
     fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Result<()>;
 
     fn sink(&self) -> &Arc<LogSink>;
+
+    // Model Exchange.
+    fn enter_event_mode(&mut self) -> Result<()>;
+    fn update_discrete_states(&mut self) -> Result<EventInfo>;
+    fn enter_continuous_time_mode(&mut self) -> Result<()>;
+    fn completed_integrator_step(&mut self, no_set_state_prior: bool) -> Result<IntegratorStep>;
+    fn set_time(&mut self, time: f64) -> Result<()>;
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<()>;
+    fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<()>;
+    fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<()>;
+    fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<()>;
+    fn get_nominals_of_continuous_states(&mut self, nominals: &mut [f64]) -> Result<()>;
+    /// The number of continuous states (`continuous`) or of event indicators; `described` is
+    /// the model description's.
+    fn count(&mut self, continuous: bool, described: usize) -> Result<usize>;
 }
 
 /// A raw status, read: one of the five, or a number that is none of them.

@@ -39,6 +39,9 @@ pub enum HarnessError {
     #[error("the FMU does not provide co-simulation")]
     NotCoSimulation,
 
+    #[error("the FMU does not provide model exchange")]
+    NotModelExchange,
+
     #[error("no binary for this platform: {0} is missing")]
     MissingBinary(PathBuf),
 
@@ -94,6 +97,11 @@ pub enum HarnessError {
         expected: &'static str,
         actual: &'static str,
     },
+
+    /// The Model Exchange loop could not go on: the solver failed, a limit was reached, or the
+    /// FMU announced something the algorithm cannot follow.
+    #[error("Model Exchange at t = {time} s: {message}")]
+    ModelExchange { time: f64, message: String },
 
     #[error("invalid argument: {0}")]
     InvalidArgument(String),

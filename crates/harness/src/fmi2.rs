@@ -1,4 +1,4 @@
-//! FMI 2.0 co-simulation: what this version does its own way. [`Session`] makes the calls both
+//! FMI 2.0 (Co-Simulation and Model Exchange): what this version does its own way. [`Session`] makes the calls both
 //! versions share.
 
 use std::ffi::{c_void, CStr};
@@ -8,22 +8,23 @@ use fmi_sys::fmi2 as sys;
 use libloading::Library;
 use prrr_fmi_vocabulary::{FmiVersion, Status};
 
-use super::backend::{self, StepOutcome};
+use super::backend::{self, EventInfo, StepOutcome};
 use super::error::Result;
 use super::library::FnOf;
 use super::logger::prrr_harness_fmi2_logger;
 use super::model_description::{Value, ValueType};
 use super::session::{
     common_functions, function, Api, Common, Derivative2, ExperimentFn, Function, Get2, Handle,
-    Instantiation, PlainFn, Session, Set2, Version,
+    Instantiation, Interfaces, PlainFn, Session, Set2, Version,
 };
+use super::Interface;
 
 extern "C" {
     fn calloc(nobj: usize, size: usize) -> *mut c_void;
     fn free(pointer: *mut c_void);
 }
 
-/// FMI 2.0 Co-Simulation (the [`Version`] of a [`Session`]).
+/// FMI 2.0 (the [`Version`] of a [`Session`]).
 pub(crate) enum Fmi2 {}
 
 /// The functions FMI 3 lacks or shapes differently.
@@ -31,7 +32,10 @@ pub(crate) struct Own {
     instantiate: Function<FnOf<sys::fmi2InstantiateTYPE>>,
     setup_experiment: Function<ExperimentFn<sys::fmi2Boolean>>,
     enter_initialization_mode: Function<PlainFn>,
-    do_step: Function<FnOf<sys::fmi2DoStepTYPE>>,
+    /// Co-Simulation only (required when the FMU declares it).
+    do_step: Function<Option<FnOf<sys::fmi2DoStepTYPE>>>,
+    /// Model Exchange only (required when the FMU declares it).
+    new_discrete_states: Function<Option<FnOf<sys::fmi2NewDiscreteStatesTYPE>>>,
     get_real_status: Function<Option<FnOf<sys::fmi2GetRealStatusTYPE>>>,
     get_boolean_status: Function<Option<FnOf<sys::fmi2GetBooleanStatusTYPE>>>,
     get_output_derivatives: Function<Option<FnOf<sys::fmi2GetRealOutputDerivativesTYPE>>>,
@@ -88,19 +92,31 @@ impl Version for Fmi2 {
     type Own = Own;
     type Keep = Box<sys::fmi2CallbackFunctions>;
 
-    fn load(l: &Library) -> Result<(Common<Self>, Own)> {
+    fn load(l: &Library, interfaces: Interfaces) -> Result<(Common<Self>, Own)> {
+        let (cs, me) = (interfaces.co_simulation, interfaces.model_exchange);
         // Instantiation first: a library that is no FMU fails on it.
         let own = Own {
             instantiate: function!(required, l, sys, fmi2Instantiate),
             setup_experiment: function!(required, l, sys, fmi2SetupExperiment),
             enter_initialization_mode: function!(required, l, sys, fmi2EnterInitializationMode),
-            do_step: function!(required, l, sys, fmi2DoStep),
+            do_step: function!(if cs, l, sys, fmi2DoStep),
+            new_discrete_states: function!(if me, l, sys, fmi2NewDiscreteStates),
             get_real_status: function!(optional, l, sys, fmi2GetRealStatus),
             get_boolean_status: function!(optional, l, sys, fmi2GetBooleanStatus),
             get_output_derivatives: function!(optional, l, sys, fmi2GetRealOutputDerivatives),
             set_input_derivatives: function!(optional, l, sys, fmi2SetRealInputDerivatives),
         };
-        let common = common_functions!(l, sys, fmi2, FMUstate, DeSerialize, Real, Integer);
+        let common = common_functions!(
+            l,
+            me,
+            sys,
+            fmi2,
+            FMUstate,
+            DeSerialize,
+            Real,
+            Integer,
+            Derivatives
+        );
         Ok((common, own))
     }
 
@@ -108,7 +124,11 @@ impl Version for Fmi2 {
         Some(file_uri(resources))
     }
 
-    fn instantiate(api: &Api<Self>, a: Instantiation<'_>) -> (Handle, Self::Keep) {
+    fn instantiate(api: &Api<Self>, a: Instantiation<'_>) -> Result<(Handle, Self::Keep)> {
+        let kind = match a.interface {
+            Interface::CoSimulation => sys::fmi2Type_fmi2CoSimulation,
+            Interface::ModelExchange => sys::fmi2Type_fmi2ModelExchange,
+        };
         let callbacks = Box::new(sys::fmi2CallbackFunctions {
             logger: Some(prrr_harness_fmi2_logger),
             allocateMemory: Some(calloc),
@@ -123,7 +143,7 @@ impl Version for Fmi2 {
         let component = unsafe {
             (api.own.instantiate.f)(
                 a.name.as_ptr(),
-                sys::fmi2Type_fmi2CoSimulation,
+                kind,
                 a.token.as_ptr(),
                 resources,
                 &*callbacks,
@@ -131,7 +151,7 @@ impl Version for Fmi2 {
                 i32::from(a.logging_on),
             )
         };
-        (component, callbacks)
+        Ok((component, callbacks))
     }
 
     /// `fmi2SetupExperiment` is a call of its own.
@@ -146,7 +166,7 @@ impl Version for Fmi2 {
     }
 
     fn do_step(s: &mut Session<Self>, t: f64, h: f64) -> Result<StepOutcome> {
-        let f = s.api().own.do_step;
+        let f = s.api().own.do_step.need()?;
         // SAFETY: live component of `f`'s library; plain values.
         let step = |c| (unsafe { (f.f)(c, t, h, 1) }, ());
         s.call_with(f.name, step, |s, status, ()| match status {
@@ -154,6 +174,33 @@ impl Version for Fmi2 {
             Ok(Status::Discard) => terminated(s),
             _ => None,
         })
+    }
+
+    fn update_discrete_states(s: &mut Session<Self>) -> Result<EventInfo> {
+        let f = s.api().own.new_discrete_states.need()?;
+        let mut info = sys::fmi2EventInfo {
+            newDiscreteStatesNeeded: 0,
+            terminateSimulation: 0,
+            nominalsOfContinuousStatesChanged: 0,
+            valuesOfContinuousStatesChanged: 0,
+            nextEventTimeDefined: 0,
+            nextEventTime: 0.0,
+        };
+        // SAFETY: live component of `f`'s library; `info` is a local the FMU fills.
+        s.call(f.name, |c| unsafe { (f.f)(c, &mut info) })?;
+        Ok(EventInfo {
+            discrete_states_need_update: info.newDiscreteStatesNeeded != 0,
+            terminate_simulation: info.terminateSimulation != 0,
+            nominals_of_continuous_states_changed: info.nominalsOfContinuousStatesChanged != 0,
+            values_of_continuous_states_changed: info.valuesOfContinuousStatesChanged != 0,
+            next_event_time: (info.nextEventTimeDefined != 0).then_some(info.nextEventTime),
+        })
+    }
+
+    /// FMI 2 has no function for the counts: the model description's.
+    fn count(s: &mut Session<Self>, _continuous: bool, described: usize) -> Result<usize> {
+        s.check_usable()?;
+        Ok(described)
     }
 
     fn get_output_derivatives(

@@ -1,4 +1,4 @@
-//! FMI 3.0 co-simulation: what this version does its own way. [`Session`] makes the calls both
+//! FMI 3.0 (Co-Simulation and Model Exchange): what this version does its own way. [`Session`] makes the calls both
 //! versions share.
 
 use std::ffi::CStr;
@@ -8,17 +8,18 @@ use fmi_sys::fmi3 as sys;
 use libloading::Library;
 use prrr_fmi_vocabulary::{FmiVersion, Status};
 
-use super::backend::{self, StepOutcome};
+use super::backend::{self, EventInfo, StepOutcome};
 use super::error::{HarnessError, Result};
 use super::library::FnOf;
 use super::logger::fmi3_log;
 use super::model_description::{Value, ValueType};
 use super::session::{
     accessors, common_functions, function, Accessors, Api, Common, Derivative3, ExperimentFn,
-    Function, Get3, Handle, Instantiation, Session, Set3, Version,
+    Function, Get3, Handle, Instantiation, Interfaces, Session, Set3, Version,
 };
+use super::Interface;
 
-/// FMI 3.0 Co-Simulation (the [`Version`] of a [`Session`]).
+/// FMI 3.0 (the [`Version`] of a [`Session`]).
 pub(crate) enum Fmi3 {}
 
 /// The getter and setter of one FMI 3 scalar type.
@@ -28,9 +29,14 @@ type Scalar<T> = Accessors<Get3<T>, Set3<T>>;
 /// optional (checked when a variable of the type is read or written).
 #[derive(Clone, Copy)]
 pub(crate) struct Own {
-    instantiate: Function<FnOf<sys::fmi3InstantiateCoSimulationTYPE>>,
+    /// The functions of one interface are required when the FMU declares it.
+    instantiate_co_simulation: Function<Option<FnOf<sys::fmi3InstantiateCoSimulationTYPE>>>,
+    instantiate_model_exchange: Function<Option<FnOf<sys::fmi3InstantiateModelExchangeTYPE>>>,
     enter_initialization_mode: Function<ExperimentFn<sys::fmi3Boolean>>,
-    do_step: Function<FnOf<sys::fmi3DoStepTYPE>>,
+    do_step: Function<Option<FnOf<sys::fmi3DoStepTYPE>>>,
+    update_discrete_states: Function<Option<FnOf<sys::fmi3UpdateDiscreteStatesTYPE>>>,
+    number_of_continuous_states: Function<Option<FnOf<sys::fmi3GetNumberOfContinuousStatesTYPE>>>,
+    number_of_event_indicators: Function<Option<FnOf<sys::fmi3GetNumberOfEventIndicatorsTYPE>>>,
     float32: Scalar<f32>,
     int8: Scalar<i8>,
     uint8: Scalar<u8>,
@@ -53,12 +59,17 @@ impl Version for Fmi3 {
     type Own = Own;
     type Keep = ();
 
-    fn load(l: &Library) -> Result<(Common<Self>, Own)> {
+    fn load(l: &Library, interfaces: Interfaces) -> Result<(Common<Self>, Own)> {
+        let (cs, me) = (interfaces.co_simulation, interfaces.model_exchange);
         // Instantiation first: a library that is no FMU fails on it.
         let own = Own {
-            instantiate: function!(required, l, sys, fmi3InstantiateCoSimulation),
+            instantiate_co_simulation: function!(if cs, l, sys, fmi3InstantiateCoSimulation),
+            instantiate_model_exchange: function!(if me, l, sys, fmi3InstantiateModelExchange),
             enter_initialization_mode: function!(required, l, sys, fmi3EnterInitializationMode),
-            do_step: function!(required, l, sys, fmi3DoStep),
+            do_step: function!(if cs, l, sys, fmi3DoStep),
+            update_discrete_states: function!(if me, l, sys, fmi3UpdateDiscreteStates),
+            number_of_continuous_states: function!(if me, l, sys, fmi3GetNumberOfContinuousStates),
+            number_of_event_indicators: function!(if me, l, sys, fmi3GetNumberOfEventIndicators),
             float32: accessors!(optional, l, sys, fmi3 Float32),
             int8: accessors!(optional, l, sys, fmi3 Int8),
             uint8: accessors!(optional, l, sys, fmi3 UInt8),
@@ -68,7 +79,17 @@ impl Version for Fmi3 {
             int64: accessors!(optional, l, sys, fmi3 Int64),
             uint64: accessors!(optional, l, sys, fmi3 UInt64),
         };
-        let common = common_functions!(l, sys, fmi3, FMUState, Deserialize, Float64, Int32);
+        let common = common_functions!(
+            l,
+            me,
+            sys,
+            fmi3,
+            FMUState,
+            Deserialize,
+            Float64,
+            Int32,
+            ContinuousStateDerivatives
+        );
         Ok((common, own))
     }
 
@@ -79,27 +100,48 @@ impl Version for Fmi3 {
             .then(|| format!("{}/", resources.to_string_lossy()))
     }
 
-    fn instantiate(api: &Api<Self>, a: Instantiation<'_>) -> (Handle, ()) {
+    fn instantiate(api: &Api<Self>, a: Instantiation<'_>) -> Result<(Handle, ())> {
         let resources = a.resources.map_or(std::ptr::null(), CStr::as_ptr);
-        // SAFETY: the strings are NUL-terminated (or NULL for no resources) and live across the
-        // call; the environment is boxed and kept until after fmi3FreeInstance.
-        let instance = unsafe {
-            (api.own.instantiate.f)(
-                a.name.as_ptr(),
-                a.token.as_ptr(),
-                resources,
-                false,
-                a.logging_on,
-                false,
-                false,
-                std::ptr::null(),
-                0,
-                a.environment,
-                Some(fmi3_log),
-                None,
-            )
+        let instance = match a.interface {
+            Interface::CoSimulation => {
+                let f = api.own.instantiate_co_simulation.need()?;
+                // SAFETY: the strings are NUL-terminated (or NULL for no resources) and live
+                // across the call; the environment is boxed and kept until after
+                // fmi3FreeInstance.
+                unsafe {
+                    (f.f)(
+                        a.name.as_ptr(),
+                        a.token.as_ptr(),
+                        resources,
+                        false,
+                        a.logging_on,
+                        false,
+                        false,
+                        std::ptr::null(),
+                        0,
+                        a.environment,
+                        Some(fmi3_log),
+                        None,
+                    )
+                }
+            }
+            Interface::ModelExchange => {
+                let f = api.own.instantiate_model_exchange.need()?;
+                // SAFETY: as above.
+                unsafe {
+                    (f.f)(
+                        a.name.as_ptr(),
+                        a.token.as_ptr(),
+                        resources,
+                        false,
+                        a.logging_on,
+                        a.environment,
+                        Some(fmi3_log),
+                    )
+                }
+            }
         };
-        (instance, ())
+        Ok((instance, ()))
     }
 
     /// The experiment waits for `fmi3EnterInitializationMode`.
@@ -113,7 +155,7 @@ impl Version for Fmi3 {
     }
 
     fn do_step(s: &mut Session<Self>, t: f64, h: f64) -> Result<StepOutcome> {
-        let f = s.api().own.do_step;
+        let f = s.api().own.do_step.need()?;
         let step = |instance| {
             let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
             // SAFETY: live instance of `f`'s library; the out pointers point to locals.
@@ -137,6 +179,47 @@ impl Version for Fmi3 {
             Ok(Status::Discard) if terminate => Some(StepOutcome::Terminated { at }),
             _ => None,
         })
+    }
+
+    fn update_discrete_states(s: &mut Session<Self>) -> Result<EventInfo> {
+        let f = s.api().own.update_discrete_states.need()?;
+        let (mut again, mut terminate, mut nominals, mut values, mut defined) =
+            (false, false, false, false, false);
+        let mut next = 0.0;
+        // SAFETY: live instance of `f`'s library; the out pointers point to locals.
+        s.call(f.name, |i| unsafe {
+            (f.f)(
+                i,
+                &mut again,
+                &mut terminate,
+                &mut nominals,
+                &mut values,
+                &mut defined,
+                &mut next,
+            )
+        })?;
+        Ok(EventInfo {
+            discrete_states_need_update: again,
+            terminate_simulation: terminate,
+            nominals_of_continuous_states_changed: nominals,
+            values_of_continuous_states_changed: values,
+            next_event_time: defined.then_some(next),
+        })
+    }
+
+    /// `fmi3GetNumberOfContinuousStates` / `fmi3GetNumberOfEventIndicators`.
+    fn count(s: &mut Session<Self>, continuous: bool, _described: usize) -> Result<usize> {
+        let own = s.api().own;
+        let f = if continuous {
+            own.number_of_continuous_states
+        } else {
+            own.number_of_event_indicators
+        }
+        .need()?;
+        let mut n = 0usize;
+        // SAFETY: live instance of `f`'s library; the out pointer points to a local.
+        s.call(f.name, |i| unsafe { (f.f)(i, &mut n) })?;
+        Ok(n)
     }
 
     /// The other scalar types; enumerations are read as Int64.

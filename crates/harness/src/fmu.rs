@@ -12,10 +12,10 @@ use prrr_fmi_vocabulary::FmiVersion;
 use super::backend::Backend;
 use super::fmi2::Fmi2;
 use super::fmi3::Fmi3;
-use super::instance::FmuInstance;
+use super::instance::{Capabilities, FmuInstance, Interface};
 use super::logger::LogSink;
 use super::model_description::{ModelDescription, ScalarVariable};
-use super::session::{Api, Session};
+use super::session::{Api, Interfaces, Session};
 use super::{archive, library};
 
 /// How much an instance logs and where the messages go. Messages are always collected (see
@@ -56,7 +56,8 @@ enum Loaded {
     Fmi3(Arc<Api<Fmi3>>),
 }
 
-/// A loaded co-simulation FMU, ready to instantiate (any number of times).
+/// A loaded FMU (Co-Simulation, Model Exchange or both), ready to instantiate (any number of
+/// times).
 pub struct Fmu {
     shared: Arc<Shared>,
     library: Loaded,
@@ -90,17 +91,20 @@ impl Fmu {
 
     fn load(directory: PathBuf, unpacked: Option<TempDir>) -> Result<Self> {
         let description = ModelDescription::from_file(&directory.join("modelDescription.xml"))?;
-        let co_simulation = description
-            .co_simulation
-            .as_ref()
-            .ok_or(HarnessError::NotCoSimulation)?;
+        // One library: Co-Simulation's, else Model Exchange's (see `instantiate_as`).
+        let identifier = match (&description.co_simulation, &description.model_exchange) {
+            (Some(cs), _) => &cs.model_identifier,
+            (None, Some(me)) => &me.model_identifier,
+            (None, None) => return Err(HarnessError::NotCoSimulation),
+        };
         let binary = directory
             .join(binary_path(description.fmi_version))
-            .join(format!("{}.so", co_simulation.model_identifier));
+            .join(format!("{identifier}.so"));
         let library = library::open(&binary)?;
+        let interfaces = Interfaces::of(&description);
         let library = match description.fmi_version {
-            FmiVersion::Fmi2 => Loaded::Fmi2(Arc::new(Api::load(library)?)),
-            FmiVersion::Fmi3 => Loaded::Fmi3(Arc::new(Api::load(library)?)),
+            FmiVersion::Fmi2 => Loaded::Fmi2(Arc::new(Api::load(library, interfaces)?)),
+            FmiVersion::Fmi3 => Loaded::Fmi3(Arc::new(Api::load(library, interfaces)?)),
         };
         let names = description
             .variables
@@ -140,8 +144,38 @@ impl Fmu {
             .shared
             .description
             .co_simulation
-            .clone()
-            .ok_or(HarnessError::NotCoSimulation)?;
+            .as_ref()
+            .ok_or(HarnessError::NotCoSimulation)?
+            .into();
+        self.instantiate_as(Interface::CoSimulation, capabilities, name, logging)
+    }
+
+    /// Creates a Model Exchange instance (as [`Fmu::instantiate`] does a Co-Simulation one).
+    pub fn instantiate_model_exchange(&self, name: &str, logging: Logging) -> Result<FmuInstance> {
+        let description = &self.shared.description;
+        let me = description
+            .model_exchange
+            .as_ref()
+            .ok_or(HarnessError::NotModelExchange)?;
+        if let Some(cs) = &description.co_simulation {
+            if cs.model_identifier != me.model_identifier {
+                return Err(HarnessError::NotSupported {
+                    function: "instantiate_model_exchange",
+                    reason: "the ModelExchange and CoSimulation modelIdentifiers differ (the \
+                             harness loads one library per FMU)",
+                });
+            }
+        }
+        self.instantiate_as(Interface::ModelExchange, me.into(), name, logging)
+    }
+
+    fn instantiate_as(
+        &self,
+        interface: Interface,
+        capabilities: Capabilities,
+        name: &str,
+        logging: Logging,
+    ) -> Result<FmuInstance> {
         let sink = LogSink::new(name, logging == Logging::Echo);
         let logging_on = logging != Logging::Off;
         let token = &self.shared.description.instantiation_token;
@@ -149,6 +183,7 @@ impl Fmu {
         let backend: Box<dyn Backend> = match &self.library {
             Loaded::Fmi2(api) => Box::new(Session::new(
                 api.clone(),
+                interface,
                 name,
                 token,
                 &resources,
@@ -157,6 +192,7 @@ impl Fmu {
             )?),
             Loaded::Fmi3(api) => Box::new(Session::new(
                 api.clone(),
+                interface,
                 name,
                 token,
                 &resources,
@@ -167,6 +203,7 @@ impl Fmu {
         Ok(FmuInstance::new(
             name,
             backend,
+            interface,
             capabilities,
             self.shared.clone(),
         ))

@@ -4,11 +4,68 @@ use std::ffi::c_void;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
-use super::backend::{Backend, StepOutcome};
+use super::backend::{Backend, EventInfo, IntegratorStep, StepOutcome};
 use super::error::{HarnessError, Result};
 use super::fmu::Shared;
 use super::logger::{LogMessage, LogSink};
-use super::model_description::{CoSimulation, ModelDescription, ScalarVariable, Value, ValueType};
+use super::model_description::{
+    CoSimulation, ModelDescription, ModelExchange, ScalarVariable, Value, ValueType,
+};
+
+/// Which of the FMI interfaces an instance was instantiated for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Interface {
+    /// The FMU integrates itself (`doStep`).
+    #[default]
+    CoSimulation,
+    /// The importer integrates the continuous states and handles the events.
+    ModelExchange,
+}
+
+impl Interface {
+    pub fn name(self) -> &'static str {
+        match self {
+            Interface::CoSimulation => "Co-Simulation",
+            Interface::ModelExchange => "Model Exchange",
+        }
+    }
+}
+
+/// The capability flags of the instance's interface that [`FmuInstance`] checks before a call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct Capabilities {
+    can_get_and_set_fmu_state: bool,
+    can_serialize_fmu_state: bool,
+    provides_directional_derivatives: bool,
+    /// Co-Simulation only.
+    can_interpolate_inputs: bool,
+    /// Co-Simulation only.
+    max_output_derivative_order: u32,
+}
+
+impl From<&CoSimulation> for Capabilities {
+    fn from(cs: &CoSimulation) -> Self {
+        Self {
+            can_get_and_set_fmu_state: cs.can_get_and_set_fmu_state,
+            can_serialize_fmu_state: cs.can_serialize_fmu_state,
+            provides_directional_derivatives: cs.provides_directional_derivatives,
+            can_interpolate_inputs: cs.can_interpolate_inputs,
+            max_output_derivative_order: cs.max_output_derivative_order,
+        }
+    }
+}
+
+impl From<&ModelExchange> for Capabilities {
+    fn from(me: &ModelExchange) -> Self {
+        Self {
+            can_get_and_set_fmu_state: me.can_get_and_set_fmu_state,
+            can_serialize_fmu_state: me.can_serialize_fmu_state,
+            provides_directional_derivatives: me.provides_directional_derivatives,
+            can_interpolate_inputs: false,
+            max_output_derivative_order: 0,
+        }
+    }
+}
 
 /// A saved FMU state, usable only with the instance that made it. Freed by
 /// [`FmuInstance::free_state`] or, at the latest, when the instance drops.
@@ -18,7 +75,8 @@ pub struct FmuState {
     pointer: *mut c_void,
 }
 
-/// One co-simulation instance of an imported FMU (FMI 2 or 3), as the importer uses it. Every FMU status other than OK/Warning
+/// One instance of an imported FMU (FMI 2 or 3, Co-Simulation or Model Exchange), as the
+/// importer uses it; the functions of the other interface are refused. Every FMU status other than OK/Warning
 /// becomes an error carrying the messages logged during the call; after a Fatal no further call
 /// reaches the FMU. Dropping it frees the FMU states it made and the instance.
 pub struct FmuInstance {
@@ -27,7 +85,8 @@ pub struct FmuInstance {
     id: u64,
     name: String,
     states: Vec<*mut c_void>,
-    capabilities: CoSimulation,
+    capabilities: Capabilities,
+    interface: Interface,
     shared: Arc<Shared>,
 }
 
@@ -51,11 +110,13 @@ impl FmuInstance {
     pub(crate) fn new(
         name: &str,
         backend: Box<dyn Backend>,
-        capabilities: CoSimulation,
+        interface: Interface,
+        capabilities: Capabilities,
         shared: Arc<Shared>,
     ) -> Self {
         Self {
             capabilities,
+            interface,
             backend,
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             name: name.to_owned(),
@@ -66,6 +127,27 @@ impl FmuInstance {
 
     pub fn name(&self) -> &str {
         &self.name
+    }
+
+    /// The interface this instance was instantiated for.
+    pub fn interface(&self) -> Interface {
+        self.interface
+    }
+
+    /// Refuses `function` unless the instance is of `interface`.
+    #[inline]
+    fn require_interface(&self, interface: Interface, function: &'static str) -> Result<()> {
+        if self.interface == interface {
+            Ok(())
+        } else {
+            Err(HarnessError::NotSupported {
+                function,
+                reason: match interface {
+                    Interface::CoSimulation => "the instance is a Model Exchange one",
+                    Interface::ModelExchange => "the instance is a Co-Simulation one",
+                },
+            })
+        }
     }
 
     pub fn model_description(&self) -> &ModelDescription {
@@ -109,10 +191,98 @@ impl FmuInstance {
         self.backend.exit_initialization_mode()
     }
 
-    /// One communication step from `t` to `t + h`.
+    /// One communication step from `t` to `t + h` (Co-Simulation).
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<StepOutcome> {
+        self.require_interface(Interface::CoSimulation, "do_step")?;
         self.backend.do_step(t, h)
+    }
+
+    /// Model Exchange: Continuous-Time Mode → Event Mode (`EnterEventMode`).
+    pub fn enter_event_mode(&mut self) -> Result<()> {
+        self.require_interface(Interface::ModelExchange, "enter_event_mode")?;
+        self.backend.enter_event_mode()
+    }
+
+    /// Model Exchange, in Event Mode: one event iteration (FMI 2 `fmi2NewDiscreteStates`, FMI 3
+    /// `fmi3UpdateDiscreteStates`).
+    pub fn update_discrete_states(&mut self) -> Result<EventInfo> {
+        self.require_interface(Interface::ModelExchange, "update_discrete_states")?;
+        self.backend.update_discrete_states()
+    }
+
+    /// Model Exchange: Event Mode → Continuous-Time Mode.
+    pub fn enter_continuous_time_mode(&mut self) -> Result<()> {
+        self.require_interface(Interface::ModelExchange, "enter_continuous_time_mode")?;
+        self.backend.enter_continuous_time_mode()
+    }
+
+    /// Model Exchange: the integrator accepted a step (`CompletedIntegratorStep`); says whether
+    /// the FMU wants Event Mode now (a step event) or the simulation to end.
+    #[inline]
+    pub fn completed_integrator_step(
+        &mut self,
+        no_set_state_prior: bool,
+    ) -> Result<IntegratorStep> {
+        self.require_interface(Interface::ModelExchange, "completed_integrator_step")?;
+        self.backend.completed_integrator_step(no_set_state_prior)
+    }
+
+    #[inline]
+    pub fn set_time(&mut self, time: f64) -> Result<()> {
+        self.require_interface(Interface::ModelExchange, "set_time")?;
+        self.backend.set_time(time)
+    }
+
+    /// The continuous states, in the order of the model description's derivatives.
+    #[inline]
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<()> {
+        self.require_interface(Interface::ModelExchange, "set_continuous_states")?;
+        self.backend.set_continuous_states(x)
+    }
+
+    #[inline]
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<()> {
+        self.require_interface(Interface::ModelExchange, "get_continuous_states")?;
+        self.backend.get_continuous_states(x)
+    }
+
+    /// The state derivatives (FMI 2 `fmi2GetDerivatives`, FMI 3
+    /// `fmi3GetContinuousStateDerivatives`).
+    #[inline]
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<()> {
+        self.require_interface(Interface::ModelExchange, "get_derivatives")?;
+        self.backend.get_derivatives(dx)
+    }
+
+    #[inline]
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<()> {
+        self.require_interface(Interface::ModelExchange, "get_event_indicators")?;
+        self.backend.get_event_indicators(z)
+    }
+
+    pub fn get_nominals_of_continuous_states(&mut self, nominals: &mut [f64]) -> Result<()> {
+        self.require_interface(
+            Interface::ModelExchange,
+            "get_nominals_of_continuous_states",
+        )?;
+        self.backend.get_nominals_of_continuous_states(nominals)
+    }
+
+    /// Model Exchange: how many continuous states (FMI 2: the model description's, FMI 3:
+    /// `fmi3GetNumberOfContinuousStates`).
+    pub fn number_of_continuous_states(&mut self) -> Result<usize> {
+        self.require_interface(Interface::ModelExchange, "number_of_continuous_states")?;
+        let described = self.shared.description.continuous_states.len();
+        self.backend.count(true, described)
+    }
+
+    /// Model Exchange: how many event indicators (FMI 2: `numberOfEventIndicators`, FMI 3:
+    /// `fmi3GetNumberOfEventIndicators`).
+    pub fn number_of_event_indicators(&mut self) -> Result<usize> {
+        self.require_interface(Interface::ModelExchange, "number_of_event_indicators")?;
+        let described = self.shared.description.number_of_event_indicators;
+        self.backend.count(false, described)
     }
 
     pub fn terminate(&mut self) -> Result<()> {
@@ -231,7 +401,7 @@ impl FmuInstance {
         }
     }
 
-    fn capabilities(&self) -> &CoSimulation {
+    fn capabilities(&self) -> &Capabilities {
         &self.capabilities
     }
 

@@ -1,4 +1,5 @@
-//! The importer side: open an FMU (FMI 2.0 or 3.0 co-simulation), instantiate it and step it.
+//! The importer side: open an FMU (FMI 2.0 or 3.0, Co-Simulation or Model Exchange),
+//! instantiate it and step it or integrate it.
 //!
 //! ```no_run
 //! use prrr_harness::{Fmu, Logging};
@@ -16,7 +17,8 @@
 //! XML into typed values, `library` resolves the functions once, `session` makes the calls both
 //! FMI versions share and `fmi2` / `fmi3` the ones each does its own way (every `unsafe` block
 //! of the importer lives in these three), [`FmuInstance`] is the version-neutral safe API, and
-//! [`simulation`] steps an instance from start to stop. The words both FMI versions and both
+//! [`simulation`] steps an instance from start to stop; [`model_exchange`] integrates a
+//! Model Exchange instance from start to stop with its own solver and event handling. The words both FMI versions and both
 //! sides of the ABI share ([`Status`], [`Causality`], …) come from `prrr-fmi-vocabulary`.
 //! [`system`] describes a system of connected FMUs, which [`master`] co-simulates and [`ssp`]
 //! writes as an SSP archive.
@@ -32,15 +34,16 @@ mod library;
 pub mod logger;
 pub mod master;
 pub mod model_description;
+pub mod model_exchange;
 mod session;
 pub mod simulation;
 pub mod ssp;
 pub mod system;
 
-pub use backend::StepOutcome;
+pub use backend::{EventInfo, IntegratorStep, StepOutcome};
 pub use error::{HarnessError, Result};
 pub use fmu::{binary_path, Fmu, Logging};
-pub use instance::{FmuInstance, FmuState};
+pub use instance::{FmuInstance, FmuState, Interface};
 pub use logger::{LogMessage, LogSink, RETAINED_MESSAGES};
 pub use model_description::{ModelDescription, ScalarVariable, Value, ValueError, ValueType};
 pub use prrr_fmi_vocabulary::{Causality, FmiVersion, Initial, Status, UnknownStatus, Variability};

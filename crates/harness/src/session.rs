@@ -1,9 +1,9 @@
-//! One co-simulation instance of either FMI version, written once.
+//! One instance (Co-Simulation or Model Exchange) of either FMI version, written once.
 //!
 //! FMI 2.0 and 3.0 give most functions the same C shape (a handle, then the arguments; a status
 //! back): [`Session`] makes those calls for both, through the function types of this module, and
 //! asks its [`Version`] only for what differs — instantiation, `doStep`, how the experiment is
-//! set up, the scalar types beyond FMI 2's four. The per-version modules (`fmi2`, `fmi3`) hold
+//! set up, the scalar types beyond FMI 2's four, the event update of Model Exchange. The per-version modules (`fmi2`, `fmi3`) hold
 //! just that; every function pointer is resolved by [`common_functions!`] or [`function!`] under
 //! the fmi-sys type of its name, so a shape that disagrees with the standard's header does not
 //! compile.
@@ -15,11 +15,12 @@ use std::sync::Arc;
 use libloading::Library;
 use prrr_fmi_vocabulary::FmiVersion;
 
-use super::backend::{self, Backend, CallGuard, StepOutcome};
+use super::backend::{self, Backend, CallGuard, EventInfo, IntegratorStep, StepOutcome};
 use super::error::{HarnessError, Result};
 use super::library::{self, NullableFn};
 use super::logger::{Environment, LogSink};
-use super::model_description::{Value, ValueType};
+use super::model_description::{ModelDescription, Value, ValueType};
+use super::Interface;
 
 /// `fmi2Component` / `fmi3Instance`.
 pub(crate) type Handle = *mut c_void;
@@ -50,6 +51,16 @@ pub(crate) type SerializeFn<B> =
 /// `DeSerializeFMUstate` / `DeserializeFMUState`.
 pub(crate) type DeserializeFn<B> =
     unsafe extern "C" fn(Handle, *const B, usize, *mut StateHandle) -> RawStatus;
+/// Model Exchange `SetTime(instance, time)`.
+pub(crate) type TimeFn = unsafe extern "C" fn(Handle, f64) -> RawStatus;
+/// Model Exchange `SetContinuousStates(instance, x, nx)`.
+pub(crate) type VectorInFn = unsafe extern "C" fn(Handle, *const f64, usize) -> RawStatus;
+/// Model Exchange `GetContinuousStates`, `GetDerivatives` (FMI 3
+/// `GetContinuousStateDerivatives`), `GetEventIndicators`, `GetNominalsOfContinuousStates`.
+pub(crate) type VectorOutFn = unsafe extern "C" fn(Handle, *mut f64, usize) -> RawStatus;
+/// Model Exchange `CompletedIntegratorStep(instance, noSetFMUStatePriorToCurrentPoint,
+/// enterEventMode, terminateSimulation)`.
+pub(crate) type CompletedFn<B> = unsafe extern "C" fn(Handle, B, *mut B, *mut B) -> RawStatus;
 /// FMI 2 `fmi2Get<Type>(c, vr, nvr, values)`.
 pub(crate) type Get2<T> = unsafe extern "C" fn(Handle, *const u32, usize, *mut T) -> RawStatus;
 /// FMI 2 `fmi2Set<Type>(c, vr, nvr, values)`.
@@ -247,6 +258,20 @@ impl<F: Copy> Function<F> {
 }
 
 impl<F: Copy> Function<Option<F>> {
+    /// Required when `needed` (an interface the FMU declares uses it), else optional.
+    pub fn needed_if<T: NullableFn<Fn = F>>(
+        needed: bool,
+        library: &Library,
+        name: &'static str,
+    ) -> Result<Self> {
+        if needed {
+            let f = Function::<F>::required::<T>(library, name)?;
+            Ok(Function { f: Some(f.f), name })
+        } else {
+            Ok(Function::<F>::optional::<T>(library, name))
+        }
+    }
+
     /// The function, or the error for calling one the library does not export.
     pub fn need(self) -> Result<Function<F>> {
         match self.f {
@@ -292,6 +317,38 @@ pub(crate) struct Common<V: Version> {
     pub string: Accessors<V::Get<*const c_char>, V::Set<*const c_char>>,
     pub states: States<V::Byte>,
     pub directional_derivative: Function<Option<V::Derivative>>,
+    pub model_exchange: ModelExchangeFns<V::Boolean>,
+}
+
+/// The Model Exchange functions both versions shape alike (required when the FMU declares
+/// `<ModelExchange>`).
+pub(crate) struct ModelExchangeFns<B> {
+    pub enter_event_mode: Function<Option<PlainFn>>,
+    pub enter_continuous_time_mode: Function<Option<PlainFn>>,
+    pub completed_integrator_step: Function<Option<CompletedFn<B>>>,
+    pub set_time: Function<Option<TimeFn>>,
+    pub set_continuous_states: Function<Option<VectorInFn>>,
+    pub get_continuous_states: Function<Option<VectorOutFn>>,
+    /// FMI 2 `fmi2GetDerivatives`, FMI 3 `fmi3GetContinuousStateDerivatives`.
+    pub get_derivatives: Function<Option<VectorOutFn>>,
+    pub get_event_indicators: Function<Option<VectorOutFn>>,
+    pub get_nominals: Function<Option<VectorOutFn>>,
+}
+
+/// The interfaces a model description declares: their functions are required at load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Interfaces {
+    pub co_simulation: bool,
+    pub model_exchange: bool,
+}
+
+impl Interfaces {
+    pub fn of(description: &ModelDescription) -> Self {
+        Self {
+            co_simulation: description.co_simulation.is_some(),
+            model_exchange: description.model_exchange.is_some(),
+        }
+    }
 }
 
 /// Resolves one function under the fmi-sys type of its name: `function!(required, library, sys,
@@ -305,6 +362,15 @@ macro_rules! function {
     (optional, $l:expr, $sys:ident, $name:ident) => {
         pastey::paste! {
             $crate::session::Function::optional::<$sys::[<$name TYPE>]>($l, stringify!($name))
+        }
+    };
+    (if $needed:expr, $l:expr, $sys:ident, $name:ident) => {
+        pastey::paste! {
+            $crate::session::Function::needed_if::<$sys::[<$name TYPE>]>(
+                $needed,
+                $l,
+                stringify!($name),
+            )?
         }
     };
 }
@@ -335,9 +401,10 @@ macro_rules! accessors {
 }
 
 /// Resolves the [`Common`] functions of version `$p` (`fmi2` / `fmi3`): the names differ in the
-/// prefix and in the words given (FMI 2 `FMUstate`, `DeSerialize`, `Real`, `Integer`).
+/// prefix and in the words given (FMI 2 `FMUstate`, `DeSerialize`, `Real`, `Integer`,
+/// `Derivatives`); the Model Exchange ones are required when `$me` is true.
 macro_rules! common_functions {
-    ($l:expr, $sys:ident, $p:ident, $state:ident, $deserialize:ident, $float64:ident, $int32:ident) => {
+    ($l:expr, $me:expr, $sys:ident, $p:ident, $state:ident, $deserialize:ident, $float64:ident, $int32:ident, $derivatives:ident) => {
         pastey::paste! {
             $crate::session::Common {
                 free_instance: $crate::session::function!(required, $l, $sys, [<$p FreeInstance>]),
@@ -358,6 +425,17 @@ macro_rules! common_functions {
                     deserialize: $crate::session::function!(optional, $l, $sys, [<$p $deserialize $state>]),
                 },
                 directional_derivative: $crate::session::function!(optional, $l, $sys, [<$p GetDirectionalDerivative>]),
+                model_exchange: $crate::session::ModelExchangeFns {
+                    enter_event_mode: $crate::session::function!(if $me, $l, $sys, [<$p EnterEventMode>]),
+                    enter_continuous_time_mode: $crate::session::function!(if $me, $l, $sys, [<$p EnterContinuousTimeMode>]),
+                    completed_integrator_step: $crate::session::function!(if $me, $l, $sys, [<$p CompletedIntegratorStep>]),
+                    set_time: $crate::session::function!(if $me, $l, $sys, [<$p SetTime>]),
+                    set_continuous_states: $crate::session::function!(if $me, $l, $sys, [<$p SetContinuousStates>]),
+                    get_continuous_states: $crate::session::function!(if $me, $l, $sys, [<$p GetContinuousStates>]),
+                    get_derivatives: $crate::session::function!(if $me, $l, $sys, [<$p Get $derivatives>]),
+                    get_event_indicators: $crate::session::function!(if $me, $l, $sys, [<$p GetEventIndicators>]),
+                    get_nominals: $crate::session::function!(if $me, $l, $sys, [<$p GetNominalsOfContinuousStates>]),
+                },
             }
         }
     };
@@ -381,14 +459,22 @@ pub(crate) trait Version: Sized + Send + Sync + 'static {
     /// What the instance must keep alive besides the log environment (FMI 2: the callbacks).
     type Keep;
 
-    /// Resolves the functions of a loaded library.
-    fn load(library: &Library) -> Result<(Common<Self>, Self::Own)>;
+    /// Resolves the functions of a loaded library; those of the declared `interfaces` are
+    /// required.
+    fn load(library: &Library, interfaces: Interfaces) -> Result<(Common<Self>, Self::Own)>;
 
     /// The resource location this version passes at instantiation, if any.
     fn resource_location(resources: &Path) -> Option<String>;
 
-    /// Calls the version's instantiate function; a null handle is refused by the caller.
-    fn instantiate(api: &Api<Self>, arguments: Instantiation<'_>) -> (Handle, Self::Keep);
+    /// Calls the version's instantiate function of `arguments.interface`; a null handle is
+    /// refused by the caller.
+    fn instantiate(api: &Api<Self>, arguments: Instantiation<'_>) -> Result<(Handle, Self::Keep)>;
+    /// Model Exchange's event update: FMI 2 `fmi2NewDiscreteStates`, FMI 3
+    /// `fmi3UpdateDiscreteStates`.
+    fn update_discrete_states(s: &mut Session<Self>) -> Result<EventInfo>;
+    /// The number of continuous states (`continuous`) or event indicators: FMI 2 has them from
+    /// the model description (`described`), FMI 3 asks the instance.
+    fn count(s: &mut Session<Self>, continuous: bool, described: usize) -> Result<usize>;
 
     /// After [`Session::experiment`] is set: FMI 2 passes it on at once.
     fn setup_experiment(s: &mut Session<Self>) -> Result<()>;
@@ -438,6 +524,7 @@ pub(crate) struct Experiment {
 
 /// What instantiation passes, as C strings; `environment` is the log environment's address.
 pub(crate) struct Instantiation<'a> {
+    pub interface: Interface,
     pub name: &'a CStr,
     pub token: &'a CStr,
     /// The version's resource location, if any.
@@ -455,10 +542,10 @@ pub(crate) struct Api<V: Version> {
 }
 
 impl<V: Version> Api<V> {
-    /// Resolves the functions of a loaded library. The ones co-simulation always uses are
-    /// required; those of optional capabilities and types are checked when called.
-    pub fn load(library: Library) -> Result<Self> {
-        let (common, own) = V::load(&library)?;
+    /// Resolves the functions of a loaded library. The ones the declared interfaces always use
+    /// are required; those of optional capabilities and types are checked when called.
+    pub fn load(library: Library, interfaces: Interfaces) -> Result<Self> {
+        let (common, own) = V::load(&library, interfaces)?;
         Ok(Self {
             common,
             own,
@@ -472,7 +559,7 @@ fn c_string(text: &str, what: &str) -> Result<CString> {
         .map_err(|_| HarnessError::InvalidArgument(format!("{what} {text:?} contains a NUL byte")))
 }
 
-/// One co-simulation instance of version `V`. Dropping it frees the instance.
+/// One instance of version `V`. Dropping it frees the instance.
 pub(crate) struct Session<V: Version> {
     api: Arc<Api<V>>,
     handle: Handle,
@@ -494,6 +581,7 @@ impl<V: Version> Session<V> {
     /// Instantiates the FMU; `resources` is its `resources` folder.
     pub fn new(
         api: Arc<Api<V>>,
+        interface: Interface,
         name: &str,
         token: &str,
         resources: &Path,
@@ -507,13 +595,14 @@ impl<V: Version> Session<V> {
             .transpose()?;
         let environment = Environment::new(sink.clone());
         let arguments = Instantiation {
+            interface,
             name: &c_name,
             token: &c_token,
             resources: c_resources.as_deref(),
             logging_on,
             environment: &*environment as *const Environment as *mut c_void,
         };
-        let (handle, keep) = V::instantiate(&api, arguments);
+        let (handle, keep) = V::instantiate(&api, arguments)?;
         if handle.is_null() {
             return Err(HarnessError::Instantiation {
                 instance: name.to_owned(),
@@ -654,6 +743,13 @@ impl<V: Version> Session<V> {
     {
         let v = backend::integer_of(value, a.type_name)?;
         self.set_one(a.set, vr, v)
+    }
+
+    /// `f(instance, values, n)` for a Model Exchange vector the FMU fills.
+    fn vector_out(&mut self, f: Function<Option<VectorOutFn>>, out: &mut [f64]) -> Result<()> {
+        let f = f.need()?;
+        // SAFETY: live handle of `f`'s library; `out` is writable for its length, passed as n.
+        self.call(f.name, |h| unsafe { (f.f)(h, out.as_mut_ptr(), out.len()) })
     }
 
     fn free_instance(&mut self) {
@@ -892,5 +988,79 @@ impl<V: Version> Backend for Session<V> {
 
     fn sink(&self) -> &Arc<LogSink> {
         &self.guard.sink
+    }
+
+    fn enter_event_mode(&mut self) -> Result<()> {
+        let f = self.api.common.model_exchange.enter_event_mode.need()?;
+        self.plain(f)
+    }
+
+    fn update_discrete_states(&mut self) -> Result<EventInfo> {
+        V::update_discrete_states(self)
+    }
+
+    fn enter_continuous_time_mode(&mut self) -> Result<()> {
+        let f = self
+            .api
+            .common
+            .model_exchange
+            .enter_continuous_time_mode
+            .need()?;
+        self.plain(f)
+    }
+
+    fn completed_integrator_step(&mut self, no_set_state_prior: bool) -> Result<IntegratorStep> {
+        let f = self
+            .api
+            .common
+            .model_exchange
+            .completed_integrator_step
+            .need()?;
+        let (mut enter, mut terminate) = (V::Boolean::default(), V::Boolean::default());
+        // SAFETY: live handle of `f`'s library; the out pointers point to locals.
+        self.call(f.name, |h| unsafe {
+            (f.f)(h, no_set_state_prior.into(), &mut enter, &mut terminate)
+        })?;
+        Ok(IntegratorStep {
+            enter_event_mode: enter.is_true(),
+            terminate_simulation: terminate.is_true(),
+        })
+    }
+
+    fn set_time(&mut self, time: f64) -> Result<()> {
+        let f = self.api.common.model_exchange.set_time.need()?;
+        // SAFETY: live handle of `f`'s library; a plain value.
+        self.call(f.name, |h| unsafe { (f.f)(h, time) })
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<()> {
+        let f = self
+            .api
+            .common
+            .model_exchange
+            .set_continuous_states
+            .need()?;
+        // SAFETY: live handle of `f`'s library; `x` is readable for its length, passed as nx.
+        self.call(f.name, |h| unsafe { (f.f)(h, x.as_ptr(), x.len()) })
+    }
+
+    fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<()> {
+        self.vector_out(self.api.common.model_exchange.get_continuous_states, x)
+    }
+
+    fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<()> {
+        self.vector_out(self.api.common.model_exchange.get_derivatives, dx)
+    }
+
+    fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<()> {
+        self.vector_out(self.api.common.model_exchange.get_event_indicators, z)
+    }
+
+    fn get_nominals_of_continuous_states(&mut self, nominals: &mut [f64]) -> Result<()> {
+        self.vector_out(self.api.common.model_exchange.get_nominals, nominals)
+    }
+
+    fn count(&mut self, continuous: bool, described: usize) -> Result<usize> {
+        V::count(self, continuous, described)
     }
 }

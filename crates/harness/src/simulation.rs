@@ -260,7 +260,11 @@ impl Recorder {
     }
 
     /// Appends one row of `width` values to `values`.
-    fn record(&mut self, instance: &mut FmuInstance, values: &mut Vec<f64>) -> Result<()> {
+    pub(crate) fn record(
+        &mut self,
+        instance: &mut FmuInstance,
+        values: &mut Vec<f64>,
+    ) -> Result<()> {
         let row = values.len();
         values.resize(row + self.width, 0.0);
         self.read(instance, &mut values[row..])
@@ -293,17 +297,35 @@ impl Recorder {
     }
 }
 
+/// The variables `options` record: those named, else every output.
+pub(crate) fn recorded<'a>(
+    fmu: &'a Fmu,
+    options: &SimulationOptions,
+) -> Result<Vec<&'a ScalarVariable>> {
+    match &options.record {
+        Some(names) => names.iter().map(|n| fmu.variable(n)).collect(),
+        None => Ok(fmu.model_description().output_variables().collect()),
+    }
+}
+
+/// Sets the `name = value` start values of `options`.
+pub(crate) fn set_start_values(
+    fmu: &Fmu,
+    instance: &mut FmuInstance,
+    options: &SimulationOptions,
+) -> Result<()> {
+    for (name, text) in &options.start_values {
+        let value = parse_value(fmu.variable(name)?, text)?;
+        instance.set(name, &value)?;
+    }
+    Ok(())
+}
+
 /// Simulates `fmu` as `options` say.
 pub fn simulate(fmu: &Fmu, options: &SimulationOptions) -> Result<SimulationResult> {
     let experiment = Experiment::resolve(fmu, options)?;
     let description = fmu.model_description();
-    let recorded: Vec<&ScalarVariable> = match &options.record {
-        Some(names) => names
-            .iter()
-            .map(|n| fmu.variable(n))
-            .collect::<Result<_>>()?,
-        None => description.output_variables().collect(),
-    };
+    let recorded = recorded(fmu, options)?;
     let mut recorder = Recorder::new(&recorded)?;
     let co_simulation = description
         .co_simulation
@@ -312,10 +334,7 @@ pub fn simulate(fmu: &Fmu, options: &SimulationOptions) -> Result<SimulationResu
     let can_vary = co_simulation.can_handle_variable_communication_step_size;
 
     let mut instance = fmu.instantiate(&co_simulation.model_identifier, options.logging)?;
-    for (name, text) in &options.start_values {
-        let value = parse_value(fmu.variable(name)?, text)?;
-        instance.set(name, &value)?;
-    }
+    set_start_values(fmu, &mut instance, options)?;
     instance.setup_experiment(
         experiment.start,
         Some(experiment.stop),

@@ -29,6 +29,21 @@ fn typed_child(element: &Element) -> Parsed<(&Element, ValueType)> {
         })
 }
 
+/// A `<Real derivative="n">`'s state, as a 0-based index (`n` is 1-based among the `count`
+/// `<ScalarVariable>`s).
+fn state_index(typed: &Element, count: usize) -> Parsed<Option<usize>> {
+    let Some(text) = typed.attribute("derivative") else {
+        return Ok(None);
+    };
+    match text.trim().parse::<usize>() {
+        Ok(i) if (1..=count).contains(&i) => Ok(Some(i - 1)),
+        _ => Err(invalid(
+            typed,
+            format!("derivative {text:?} is not a 1-based index into the {count} model variables"),
+        )),
+    }
+}
+
 pub fn parse(root: &Element, version: &str) -> Parsed<ModelDescription> {
     let types = root
         .child("TypeDefinitions")
@@ -41,13 +56,17 @@ pub fn parse(root: &Element, version: &str) -> Parsed<ModelDescription> {
                 .collect::<Parsed<Vec<TypeDefinition>>>()
         })?;
     let variables = match root.child("ModelVariables") {
-        Some(list) => list
-            .children_named("ScalarVariable")
-            .map(|sv| {
-                let (typed, t) = typed_child(sv)?;
-                read::variable(sv, typed, t, &types)
-            })
-            .collect::<Parsed<Vec<_>>>()?,
+        Some(list) => {
+            let count = list.children_named("ScalarVariable").count();
+            list.children_named("ScalarVariable")
+                .map(|sv| {
+                    let (typed, t) = typed_child(sv)?;
+                    let mut variable = read::variable(sv, typed, t, &types)?;
+                    variable.derivative_of = state_index(typed, count)?;
+                    Ok(variable)
+                })
+                .collect::<Parsed<Vec<_>>>()?
+        }
         None => Vec::new(),
     };
     let mut variables = variables;
@@ -76,11 +95,15 @@ pub fn parse(root: &Element, version: &str) -> Parsed<ModelDescription> {
     };
     let outputs = unknowns("Outputs")?;
     let initial_unknowns = unknowns("InitialUnknowns")?;
+    let derivatives = unknowns("Derivatives")?;
+    let number_of_event_indicators = read::u32_or(root, "numberOfEventIndicators", 0)? as usize;
     let parts = VersionParts {
         types,
         variables,
         outputs,
         initial_unknowns,
+        derivatives,
+        number_of_event_indicators,
     };
     read::model_description(root, version, &SPELLING, parts)
 }

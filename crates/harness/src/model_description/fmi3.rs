@@ -41,11 +41,13 @@ pub fn parse(root: &Element, version: &str) -> Parsed<ModelDescription> {
                 .collect::<Parsed<Vec<_>>>()
         })?;
     let mut variables = Vec::new();
+    let mut elements = Vec::new();
     if let Some(list) = root.child("ModelVariables") {
         for element in &list.children {
             let Some(t) = value_type(&element.name) else {
                 continue;
             };
+            elements.push(element);
             let mut variable = read::variable(element, element, t, &types)?;
             variable.is_array = element.child("Dimension").is_some();
             if t == ValueType::String && !variable.is_array {
@@ -67,6 +69,22 @@ pub fn parse(root: &Element, version: &str) -> Parsed<ModelDescription> {
             )));
         }
     }
+    // `derivative` names the state by value reference.
+    for (variable, element) in variables.iter_mut().zip(&elements) {
+        if let Some(text) = element.attribute("derivative") {
+            let state = text
+                .trim()
+                .parse::<u32>()
+                .ok()
+                .and_then(|vr| by_reference.get(&vr));
+            variable.derivative_of = Some(*state.ok_or_else(|| {
+                invalid(
+                    element,
+                    format!("derivative {text:?} is no variable's value reference"),
+                )
+            })?);
+        }
+    }
     let structure = root.child("ModelStructure");
     let unknowns = |kind: &str| -> Parsed<Vec<usize>> {
         let Some(structure) = structure else {
@@ -84,11 +102,15 @@ pub fn parse(root: &Element, version: &str) -> Parsed<ModelDescription> {
     };
     let outputs = unknowns("Output")?;
     let initial_unknowns = unknowns("InitialUnknown")?;
+    let derivatives = unknowns("ContinuousStateDerivative")?;
+    let number_of_event_indicators = unknowns("EventIndicator")?.len();
     let parts = VersionParts {
         types,
         variables,
         outputs,
         initial_unknowns,
+        derivatives,
+        number_of_event_indicators,
     };
     read::model_description(root, version, &SPELLING, parts)
 }

@@ -1,8 +1,8 @@
 //! `modelDescription.xml` as typed Rust values, for FMI 2.0 and FMI 3.0 alike.
 //!
-//! [`ModelDescription::parse`] detects the version from `fmiVersion` and reads the parts a
-//! co-simulation importer needs; elements it does not know (annotations, model exchange, …) are
-//! skipped. Both versions map onto one set of types, so the rest of the harness is version-neutral:
+//! [`ModelDescription::parse`] detects the version from `fmiVersion` and reads the parts an
+//! importer needs (both interfaces, the continuous states and event indicators of Model
+//! Exchange); elements it does not know (annotations, …) are skipped. Both versions map onto one set of types, so the rest of the harness is version-neutral:
 //! FMI 2's 1-based `ModelStructure` indices and FMI 3's value references both become indices into
 //! [`ModelDescription::variables`].
 
@@ -30,6 +30,13 @@ pub struct ModelDescription {
     pub generation_tool: Option<String>,
     /// `None` when the FMU offers no `<CoSimulation>` interface.
     pub co_simulation: Option<CoSimulation>,
+    /// `None` when the FMU offers no `<ModelExchange>` interface.
+    pub model_exchange: Option<ModelExchange>,
+    /// The continuous states in the order of the state vector (FMI 2 `<Derivatives>`, FMI 3
+    /// `<ContinuousStateDerivative>`).
+    pub continuous_states: Vec<ContinuousState>,
+    /// FMI 2 `numberOfEventIndicators`, FMI 3 the number of `<EventIndicator>` elements.
+    pub number_of_event_indicators: usize,
     pub default_experiment: DefaultExperiment,
     pub unit_definitions: Vec<UnitDefinition>,
     pub type_definitions: Vec<TypeDefinition>,
@@ -57,6 +64,28 @@ pub struct CoSimulation {
     /// FMI 2 only (`false` for FMI 3, which has no input derivatives).
     pub can_interpolate_inputs: bool,
     pub max_output_derivative_order: u32,
+}
+
+/// The `<ModelExchange>` element.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModelExchange {
+    pub model_identifier: String,
+    /// FMI 2 `completedIntegratorStepNotNeeded` negated, FMI 3 `needsCompletedIntegratorStep`.
+    pub needs_completed_integrator_step: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    /// FMI 2 `providesDirectionalDerivative`, FMI 3 `providesDirectionalDerivatives`.
+    pub provides_directional_derivatives: bool,
+    pub needs_execution_tool: bool,
+    pub can_be_instantiated_only_once_per_process: bool,
+}
+
+/// One continuous state: the state variable and its derivative, as indices into
+/// [`ModelDescription::variables`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ContinuousState {
+    pub state: usize,
+    pub derivative: usize,
 }
 
 /// `<DefaultExperiment>`: every attribute is optional.
@@ -277,6 +306,10 @@ pub struct ScalarVariable {
     /// output the highest of `fmi2GetRealOutputDerivatives` it gives. The standard declares
     /// both for the whole FMU only.
     pub derivative_order: u32,
+    /// For a state derivative, the state it is the derivative of (an index into
+    /// [`ModelDescription::variables`]; FMI 2's 1-based `derivative` index, FMI 3's value
+    /// reference).
+    pub derivative_of: Option<usize>,
 }
 
 impl ModelDescription {

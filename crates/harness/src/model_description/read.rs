@@ -3,9 +3,9 @@
 
 use super::xml_tree::Element;
 use super::{
-    BaseUnit, Causality, CoSimulation, DefaultExperiment, DisplayUnit, FmiVersion, Initial,
-    ModelDescription, ParseError, ScalarVariable, TypeDefinition, UnitDefinition, Value,
-    ValueError, ValueType, Variability,
+    BaseUnit, Causality, CoSimulation, ContinuousState, DefaultExperiment, DisplayUnit, FmiVersion,
+    Initial, ModelDescription, ModelExchange, ParseError, ScalarVariable, TypeDefinition,
+    UnitDefinition, Value, ValueError, ValueType, Variability,
 };
 
 pub type Parsed<T> = Result<T, ParseError>;
@@ -167,6 +167,7 @@ pub fn variable(
         description: optional_string(outer, "description"),
         is_array: false,
         derivative_order: 0,
+        derivative_of: None,
     })
 }
 
@@ -268,6 +269,9 @@ pub struct VersionParts {
     pub variables: Vec<ScalarVariable>,
     pub outputs: Vec<usize>,
     pub initial_unknowns: Vec<usize>,
+    /// The derivatives of the continuous states, in the state vector's order.
+    pub derivatives: Vec<usize>,
+    pub number_of_event_indicators: usize,
 }
 
 /// The model description: the root's attributes and the elements both versions write alike,
@@ -286,6 +290,9 @@ pub fn model_description(
         description: optional_string(root, "description"),
         generation_tool: optional_string(root, "generationTool"),
         co_simulation: co_simulation(root, &spelling.capabilities)?,
+        model_exchange: model_exchange(root, spelling)?,
+        continuous_states: continuous_states(&parts.variables, &parts.derivatives)?,
+        number_of_event_indicators: parts.number_of_event_indicators,
         default_experiment: default_experiment(root)?,
         unit_definitions: unit_definitions(root)?,
         type_definitions: parts.types,
@@ -330,8 +337,57 @@ pub fn co_simulation(root: &Element, names: &CapabilityNames) -> Parsed<Option<C
     }))
 }
 
+/// The `<ModelExchange>` element.
+pub fn model_exchange(root: &Element, spelling: &Spelling) -> Parsed<Option<ModelExchange>> {
+    let Some(me) = root.child("ModelExchange") else {
+        return Ok(None);
+    };
+    let names = &spelling.capabilities;
+    let needs_completed_integrator_step = match spelling.version {
+        FmiVersion::Fmi2 => !bool_or(me, "completedIntegratorStepNotNeeded", false)?,
+        FmiVersion::Fmi3 => bool_or(me, "needsCompletedIntegratorStep", false)?,
+    };
+    Ok(Some(ModelExchange {
+        model_identifier: required(me, "modelIdentifier")?.to_owned(),
+        needs_completed_integrator_step,
+        can_get_and_set_fmu_state: bool_or(me, names.get_and_set_state, false)?,
+        can_serialize_fmu_state: bool_or(me, names.serialize_state, false)?,
+        provides_directional_derivatives: bool_or(me, names.directional_derivatives, false)?,
+        needs_execution_tool: bool_or(me, "needsExecutionTool", false)?,
+        can_be_instantiated_only_once_per_process: bool_or(
+            me,
+            "canBeInstantiatedOnlyOncePerProcess",
+            false,
+        )?,
+    }))
+}
+
+/// The continuous states of the listed derivatives: each must be a Float64 variable naming its
+/// state in `derivative`.
+fn continuous_states(
+    variables: &[ScalarVariable],
+    derivatives: &[usize],
+) -> Parsed<Vec<ContinuousState>> {
+    derivatives
+        .iter()
+        .map(|&derivative| {
+            let v = &variables[derivative];
+            match v.derivative_of {
+                Some(state) if v.value_type == ValueType::Float64 => {
+                    Ok(ContinuousState { state, derivative })
+                }
+                _ => Err(ParseError::Invalid(format!(
+                    "{:?} is listed as a state derivative but is no Float64 variable with a \
+                     derivative attribute",
+                    v.name
+                ))),
+            }
+        })
+        .collect()
+}
+
 /// An `xs:unsignedInt` attribute, `default` when absent.
-fn u32_or(element: &Element, attribute: &str, default: u32) -> Parsed<u32> {
+pub fn u32_or(element: &Element, attribute: &str, default: u32) -> Parsed<u32> {
     match element.attribute(attribute) {
         None => Ok(default),
         Some(text) => text.trim().parse().map_err(|_| {
