@@ -30,6 +30,7 @@ mod fmi3_abi;
 mod fuzz;
 mod harness_errors;
 mod harness_lag;
+mod harness_model_exchange;
 mod hostile;
 mod importers;
 mod kinematics;
