@@ -142,13 +142,13 @@ fn report(label: &str, me: &SimulationResult, cs: &SimulationResult) -> Vec<(Str
     d
 }
 
-/// Over the default experiment (2 s), Dopri5 at rtol 1e-9 against CS at internal_step 25 µs
-/// (a tenth of the sample: CS's integration error at the default 3 steps per sample puts torque
-/// and torque_command just past 2 %). Measured (FMI 2 = FMI 3, CS semi-implicit Euler):
-/// position, motor_position 0.043 %, velocity 0.24 %, torque 0.64 %; the tick-sampled
-/// velocity_estimate 0.40 %, torque_command 0.71 %, position_meas and following_error 0.55 %
-/// (ME reads those two before the tick at an output time, the encoder of the previous tick;
-/// CS reads the encoder at every communication point).
+/// Over the default experiment (2 s), Dopri5 at rtol 1e-9 against CS at its default
+/// internal_step (3 Runge–Kutta steps per sample). Measured (FMI 2 = FMI 3): position,
+/// motor_position 0.0002 %, velocity 0.004 %, torque 0.056 % (encoder counts read differently
+/// at a tick, docs/drives.md "Model Exchange"); the tick-sampled velocity_estimate 0.032 %,
+/// torque_command 0.058 %, position_meas and following_error 0.52 % (ME reads those two
+/// before the tick at an output time, the encoder of the previous tick; CS reads the encoder at
+/// every communication point).
 #[test]
 fn drive_dopri5_follows_its_cs_run() {
     for version in [2, 3] {
@@ -158,17 +158,17 @@ fn drive_dopri5_follows_its_cs_run() {
             .default_experiment
             .stop_time
             .unwrap();
-        let cs = simulate(&fmu, &drive_options(stop, 1e-3, Some(2.5e-5))).unwrap();
+        let cs = simulate(&fmu, &drive_options(stop, 1e-3, None)).unwrap();
         let options = drive_options(stop, 1e-3, None);
         let (me, stats) = me(&fmu, &options, solver(SolverKind::Dopri5, None, Some(1e-9)));
         assert_eq!(stats.state_events, 0, "no backlash, no state event");
         for (o, d) in report(
-            &format!("drive FMI {version} dopri5 1e-9 vs CS 25 us"),
+            &format!("drive FMI {version} dopri5 1e-9 vs CS 83 us"),
             &me,
             &cs,
         ) {
             let bound = if CONTINUOUS.contains(&o.as_str()) {
-                0.01
+                0.002
             } else {
                 0.02
             };
@@ -178,8 +178,9 @@ fn drive_dopri5_follows_its_cs_run() {
 }
 
 /// Euler at 10 µs against CS at internal_step 10 µs over 0.1 s. Measured (FMI 2 = FMI 3):
-/// position 0.026 %, velocity 0.15 %, torque 0.33 %, velocity_estimate 0.25 %, torque_command
-/// 0.44 %, position_meas and following_error 0.54 %.
+/// position 0.009 %, velocity 0.058 %, torque 0.099 %, velocity_estimate 0.096 %,
+/// torque_command 0.13 % (Euler's own error; CS's Runge–Kutta steps are exact to far below),
+/// position_meas and following_error 0.53 %.
 #[test]
 fn drive_euler_follows_its_cs_run() {
     for version in [2, 3] {

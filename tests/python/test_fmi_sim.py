@@ -82,8 +82,8 @@ def rows_at(times: np.ndarray, wanted: np.ndarray, first: bool = False) -> np.nd
 
 # Inputs held at start values, so that the drive moves and carries a load (its default
 # experiment holds every input at 0, where nothing happens to compare); the drive's CS at a
-# quarter of its default internal step, whose first-order error alone is about 2 % of the
-# torque's range (docs/drives.md, "Model Exchange").
+# quarter of its default internal step (its Runge-Kutta error is then far below the importers'
+# forward Euler's; the tick-sampled test also compares with the default step).
 STARTS = {"drive": {"position_ref": 0.5, "load_torque": 0.4, "internal_step": 2.5e-5}, "manipulator": {}}
 
 
@@ -165,7 +165,7 @@ def run_model_exchange(name, tmp_path, *extra):
 @pytest.mark.parametrize("name", ALL_FMUS)
 def test_fmi_sim_model_exchange_follows_co_simulation(name, tmp_path):
     """Within 2 % of each output's range for the drive, whose ME must follow its own CS
-    integration (Euler 10 us against CS's semi-implicit Euler 25 us), 1e-9 for the manipulator.
+    integration (Euler 10 us against CS's Runge-Kutta steps of 25 us), 1e-9 for the manipulator.
     The outputs that change at the drive's ticks are the next test's."""
     md = read_model_description(str(fmu_file(name)))
     got = run_model_exchange(name, tmp_path, *init_values(starts(name)))
@@ -179,14 +179,16 @@ def test_fmi_sim_model_exchange_tick_sampled_outputs(name, tmp_path):
     """The outputs that change only at a tick, like with like: CS's value at a communication
     point t precedes the tick at t (the next doStep starts with it), and so does fmi-sim's first
     row at t (recorded before EnterEventMode); its last row there follows the tick. Within 1 % of
-    the range (measured 0.48 % velocity_estimate, 0.84 % torque_command; fmi-sim's after-tick
-    rows are 3.5 % and 58 % off, the latter at t = 0, where CS shows the state before tick 0 and
-    fmi-sim only the one after it). The difference is CS's integration error, first order in
-    its internal step: with 4 times the step (100 us) it is more than twice as large."""
+    the range (measured 0.096 % velocity_estimate, 0.13 % torque_command; fmi-sim's after-tick
+    rows are far off at t = 0, where CS shows the state before tick 0 and fmi-sim only the one
+    after it). The difference is fmi-sim's forward Euler (10 us), as much as fmpy's Euler at that
+    step leaves (test_model_exchange.py), not CS's: CS's Runge-Kutta steps at 4 times the step
+    (100 us, the default) change it by a fifth (measured 0.094 %, 0.16 %; allowed: half), where a
+    first-order CS error would have grown fourfold."""
     got = run_model_exchange(name, tmp_path, *init_values(starts(name)))
     worst = compare(name, got, 0.01, only=SAMPLED.__contains__, before=True)
-    coarse = compare(name, got, 0.03, only=SAMPLED.__contains__, before=True, internal_step=1e-4)
-    assert worst < 0.5 * coarse, (worst, coarse)
+    coarse = compare(name, got, 0.01, only=SAMPLED.__contains__, before=True, internal_step=1e-4)
+    assert abs(coarse - worst) < 0.5 * worst, (worst, coarse)
     print(f"{name}: fmi-sim ME before each tick against fmpy CS: {worst:.2e} of the range (CS at 100 us: {coarse:.2e})")
 
 
