@@ -399,6 +399,21 @@ fn derivatives_match_finite_differences_of_the_cs_integration() {
     assert_eq!(checked, 9);
 }
 
+/// Initialization at t = 0, the event iteration there, Continuous-Time Mode.
+fn into_continuous_time(f: &Fmu3) {
+    f.init(0.0, Some(1.0));
+    let mut flags = [false; 5];
+    let [a, b, c, d, e] = &mut flags;
+    let mut next = 0.0;
+    unsafe {
+        assert_eq!(
+            fmi3UpdateDiscreteStates(f.inst, a, b, c, d, e, &mut next),
+            OK
+        );
+        assert_eq!(fmi3EnterContinuousTimeMode(f.inst), OK);
+    }
+}
+
 /// The states an output depends on, as `fmi3GetVariableDependencies` reports them (the model
 /// description's `dependencies`), against a perturbation: in Continuous-Time Mode each state
 /// is moved by a small amount through `fmi3SetContinuousStates`, and the outputs that change
@@ -432,15 +447,7 @@ fn output_dependencies_on_states_match_perturbations() {
     unsafe {
         f.set(vr::POSITION_REF.vr(), 0.5);
         f.set(vr::LOAD_TORQUE.vr(), 0.4);
-        f.init(0.0, Some(1.0));
-        let mut flags = [false; 5];
-        let [a, b, c, d, e] = &mut flags;
-        let mut next = 0.0;
-        assert_eq!(
-            fmi3UpdateDiscreteStates(f.inst, a, b, c, d, e, &mut next),
-            OK
-        );
-        assert_eq!(fmi3EnterContinuousTimeMode(f.inst), OK);
+        into_continuous_time(&f);
         let mut x = [0.0; 3];
         assert_eq!(fmi3GetContinuousStates(f.inst, x.as_mut_ptr(), 3), OK);
         let base = sample(&f);
@@ -495,15 +502,7 @@ fn directional_derivatives_wrt_states_match_central_differences() {
     };
     unsafe {
         f.set(vr::CURRENT_TIME_CONSTANT.vr(), 2e-4);
-        f.init(0.0, Some(1.0));
-        let mut flags = [false; 5];
-        let [a, b, c, d, e] = &mut flags;
-        let mut next = 0.0;
-        assert_eq!(
-            fmi3UpdateDiscreteStates(f.inst, a, b, c, d, e, &mut next),
-            OK
-        );
-        assert_eq!(fmi3EnterContinuousTimeMode(f.inst), OK);
+        into_continuous_time(&f);
     }
     let (x, load) = ([0.3, 0.4 * 0.01, 0.7], 0.2);
     for (j, &known) in KNOWNS.iter().enumerate() {

@@ -15,6 +15,22 @@ import numpy as np
 from drive_reference import DEFAULTS, lag
 
 
+def expm(m: np.ndarray) -> np.ndarray:
+    """exp(m) by scaling and squaring of its Taylor series (numpy has none): m scaled below a
+    norm of 1/2, 30 terms (truncation below 1e-30 relative), squared back."""
+    norm = np.linalg.norm(m, 1)
+    s = max(0, math.ceil(math.log2(norm / 0.5))) if norm > 0.5 else 0
+    a = m / 2.0**s
+    term = np.eye(len(m))
+    total = term.copy()
+    for k in range(1, 30):
+        term = term @ a / k
+        total = total + term
+    for _ in range(s):
+        total = total @ total
+    return total
+
+
 def _rk4_step(x: np.ndarray, tau_ref: float, h: float, J: float, b: float, tc: float) -> np.ndarray:
     """One integration step of the linearised plant x = (p, w, tau): the classic 4th-order
     Runge-Kutta step of dp/dt = w, dw/dt = (tau - b w) / J with tau at its stages from the current

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from conftest import DRIVE
-from drive_linear import response
+from drive_linear import expm, response
 from drive_reference import LINEAR_AXIS, Reference, trapezoid
 
 STEPS = 600
@@ -120,19 +120,6 @@ def test_drive_follows_its_documented_discrete_equations(new_slave, name, seed):
 LINEAR = {"coulomb_friction": 0.0, "encoder_counts": 2**31 - 1, "effort_limit": 1e6, "speed_limit": 1e6}
 
 
-def _expm(a: np.ndarray) -> np.ndarray:
-    """exp(a) by scaling and squaring a Taylor series (numpy has no expm; a is small here)."""
-    k = max(0, int(math.ceil(math.log2(max(np.abs(a).sum(axis=1).max(), 1e-300)))) + 4)
-    b = a / 2**k
-    term, out = np.eye(len(a)), np.eye(len(a))
-    for n in range(1, 30):
-        term = term @ b / n
-        out = out + term
-    for _ in range(k):
-        out = out @ out
-    return out
-
-
 @pytest.mark.parametrize("tc", [1e-4, 0.0])
 def test_the_linear_step_map_is_fourth_order_in_the_step(tc):
     """drive_linear's one-step map (the Runge-Kutta step applied to the unit vectors) against
@@ -150,7 +137,7 @@ def test_the_linear_step_map_is_fourth_order_in_the_step(tc):
     errors = []
     for h in [2.5e-4 / 3, 2.5e-4 / 6]:
         phi, gam = _step_matrices(h, J, b, tc)
-        exact = _expm(flow * h)
+        exact = expm(flow * h)
         if tc == 0.0:
             exact[2, 2], exact[2, 3] = 0.0, 1.0  # the effort is its reference
         errors.append(np.abs(np.column_stack([phi, gam]) - exact[:3]).max())

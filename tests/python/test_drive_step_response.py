@@ -20,23 +20,8 @@ import numpy as np
 import pytest
 
 from conftest import DRIVE, fmu_file
+from drive_linear import expm
 from drive_reference import DEFAULTS, Reference, quantum
-
-
-def expm(m: np.ndarray) -> np.ndarray:
-    """exp(m) by scaling and squaring of its Taylor series (30 terms after scaling to a norm
-    below 1/2: the truncation is below 1e-30 relative)."""
-    norm = np.linalg.norm(m, 1)
-    s = max(0, math.ceil(math.log2(norm / 0.5))) if norm > 0.5 else 0
-    a = m / 2.0**s
-    term = np.eye(len(m))
-    total = term.copy()
-    for k in range(1, 30):
-        term = term @ a / k
-        total = total + term
-    for _ in range(s):
-        total = total @ total
-    return total
 
 
 def flow(p: dict, ts: float) -> np.ndarray:

@@ -308,17 +308,25 @@ pub(crate) fn recorded<'a>(
     }
 }
 
-/// Sets the `name = value` start values of `options`.
-pub(crate) fn set_start_values(
+/// A fresh instance through initialization, either interface: the `name = value` start
+/// values of `options`, the experiment, Initialization Mode entered and left.
+pub(crate) fn initialize(
     fmu: &Fmu,
     instance: &mut FmuInstance,
     options: &SimulationOptions,
+    experiment: &Experiment,
 ) -> Result<()> {
     for (name, text) in &options.start_values {
         let value = parse_value(fmu.variable(name)?, text)?;
         instance.set(name, &value)?;
     }
-    Ok(())
+    instance.setup_experiment(
+        experiment.start,
+        Some(experiment.stop),
+        experiment.tolerance,
+    )?;
+    instance.enter_initialization_mode()?;
+    instance.exit_initialization_mode()
 }
 
 /// Simulates `fmu` as `options` say.
@@ -334,14 +342,7 @@ pub fn simulate(fmu: &Fmu, options: &SimulationOptions) -> Result<SimulationResu
     let can_vary = co_simulation.can_handle_variable_communication_step_size;
 
     let mut instance = fmu.instantiate(&co_simulation.model_identifier, options.logging)?;
-    set_start_values(fmu, &mut instance, options)?;
-    instance.setup_experiment(
-        experiment.start,
-        Some(experiment.stop),
-        experiment.tolerance,
-    )?;
-    instance.enter_initialization_mode()?;
-    instance.exit_initialization_mode()?;
+    initialize(fmu, &mut instance, options, &experiment)?;
 
     let schedule = experiment.schedule(can_vary);
     let mut notes = Vec::new();

@@ -118,14 +118,7 @@ pub fn simulate(
         .clone();
 
     let mut instance = fmu.instantiate_model_exchange(&identifier, options.logging)?;
-    simulation::set_start_values(fmu, &mut instance, options)?;
-    instance.setup_experiment(
-        experiment.start,
-        Some(experiment.stop),
-        experiment.tolerance,
-    )?;
-    instance.enter_initialization_mode()?;
-    instance.exit_initialization_mode()?;
+    simulation::initialize(fmu, &mut instance, options, &experiment)?;
     let nx = instance.number_of_continuous_states()?;
     let nz = instance.number_of_event_indicators()?;
 
