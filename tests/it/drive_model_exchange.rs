@@ -500,10 +500,8 @@ fn directional_derivatives_wrt_states_match_central_differences() {
         }
         dx.into_iter().chain(sample(&f)).collect()
     };
-    unsafe {
-        f.set(vr::CURRENT_TIME_CONSTANT.vr(), 2e-4);
-        into_continuous_time(&f);
-    }
+    f.set(vr::CURRENT_TIME_CONSTANT.vr(), 2e-4);
+    into_continuous_time(&f);
     let (x, load) = ([0.3, 0.4 * 0.01, 0.7], 0.2);
     for (j, &known) in KNOWNS.iter().enumerate() {
         let h = 1e-6 * if j == 1 { 0.01 } else { 1.0 };

@@ -5,9 +5,7 @@
 //! the integration error of the two; one time event per tick; the interfaces refuse each
 //! other's calls.
 
-use std::process::Command;
-
-use crate::harness_common::{lag_fmu, packaged};
+use crate::harness_common::{lag_fmu, packaged, prrr};
 use prrr::harness::model_exchange::{self, ModelExchangeOptions, SolverKind, Statistics};
 use prrr::harness::simulation::{simulate, SimulationOptions, SimulationResult};
 use prrr::harness::{Fmu, HarnessError, Interface, Logging, Value, ValueType};
@@ -325,13 +323,6 @@ fn the_interfaces_refuse_each_others_calls() {
                 .unwrap_err();
         assert!(matches!(err, HarnessError::NotModelExchange), "{err}");
     }
-}
-
-fn prrr(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_prrr"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 /// `prrr simulate --interface me` writes the CSV of the library's ME run; ME options without

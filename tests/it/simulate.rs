@@ -1,8 +1,6 @@
 //! The simulation driver and `prrr simulate`, on the C lag FMU.
 
-use crate::harness_common as common;
-
-use std::process::Command;
+use crate::harness_common::{self as common, prrr};
 
 use prrr::harness::simulation::{simulate, Experiment, SimulationOptions};
 use prrr::harness::{Fmu, HarnessError};
@@ -175,13 +173,6 @@ fn bad_options_are_errors() {
         ..Default::default()
     });
     assert!(err.to_string().contains("T = -1 must be positive"), "{err}");
-}
-
-fn prrr(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_prrr"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 #[test]

@@ -2,21 +2,14 @@
 //! computation per geometry, its rows do not depend on threads or shards, any row re-runs alone,
 //! and bad input gives a clear error or a flagged row.
 
+use crate::harness_common::prrr;
 use std::path::Path;
-use std::process::{Command, Output};
 
 use prrr::kinematics::{Geometry, GeometryParams, JointErrors};
 use prrr::planning::analysis::table3::{self, generate_shapes, ScenarioConfig};
 use prrr::planning::analysis::tolerance::geometry_columns::{values, GEOMETRY_COLUMNS};
 use prrr::planning::optimiser::OptimiserSettings;
 use prrr::planning::trajectory::{PaperTrajectory, Trajectory};
-
-fn prrr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_prrr"))
-        .args(args)
-        .output()
-        .expect("the prrr binary runs")
-}
 
 /// Runs `prrr analyze tolerance ARGS --quiet` and returns its stdout; fails with its stderr.
 fn tolerance(args: &[&str]) -> String {

@@ -152,3 +152,11 @@ pub fn manipulator_fmus() -> (PathBuf, PathBuf) {
         dir.join("manipulator-fmi3.fmu"),
     )
 }
+
+/// Runs the `prrr` executable of this build with `args`.
+pub fn prrr(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_prrr"))
+        .args(args)
+        .output()
+        .expect("the prrr binary runs")
+}
