@@ -151,6 +151,10 @@ fn simulate(args: SimulateArgs) -> Result<()> {
         None => write_summary(
             &mut io::stdout().lock(),
             fmu.model_description().model_name.as_str(),
+            match args.interface {
+                InterfaceArg::Cs => "communication points",
+                InterfaceArg::Me => "output points",
+            },
             &result,
         )
         .map_err(|e| HarnessError::Io {
@@ -160,12 +164,18 @@ fn simulate(args: SimulateArgs) -> Result<()> {
     }
 }
 
-/// The final value of every recorded variable, one per line.
-fn write_summary(out: &mut impl Write, model: &str, result: &SimulationResult) -> io::Result<()> {
+/// The final value of every recorded variable, one per line, after how many `points` were
+/// recorded.
+fn write_summary(
+    out: &mut impl Write,
+    model: &str,
+    points: &str,
+    result: &SimulationResult,
+) -> io::Result<()> {
     let end = result.times.last().copied().unwrap_or(f64::NAN);
     writeln!(
         out,
-        "{model}: {} communication points, final time {end}",
+        "{model}: {} {points}, final time {end}",
         result.times.len()
     )?;
     let width = result
