@@ -297,6 +297,56 @@ impl Recorder {
     }
 }
 
+/// One FMU's recorded run as it grows: a row of the recorded variables per time, then the
+/// [`SimulationResult`] (both interfaces' runs fill one).
+pub(crate) struct Trace {
+    recorder: Recorder,
+    names: Vec<String>,
+    units: Vec<Option<String>>,
+    times: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl Trace {
+    /// For the variables `options` record, with room for `steps + 1` rows (at most 2^20 ahead).
+    pub fn new(fmu: &Fmu, options: &SimulationOptions, steps: u64) -> Result<Self> {
+        let recorded = recorded(fmu, options)?;
+        let capacity = usize::try_from(steps + 1)
+            .unwrap_or(usize::MAX)
+            .min(1 << 20);
+        Ok(Trace {
+            recorder: Recorder::new(&recorded)?,
+            names: recorded.iter().map(|v| v.name.clone()).collect(),
+            units: recorded.iter().map(|v| v.unit.clone()).collect(),
+            times: Vec::with_capacity(capacity),
+            values: Vec::with_capacity(capacity.saturating_mul(recorded.len())),
+        })
+    }
+
+    /// Appends the row of time `t`, read from `instance` now.
+    pub fn record(&mut self, instance: &mut FmuInstance, t: f64) -> Result<()> {
+        self.times.push(t);
+        self.recorder.record(instance, &mut self.values)
+    }
+
+    pub fn finish(
+        self,
+        terminated_at: Option<f64>,
+        notes: Vec<String>,
+        log: Vec<LogMessage>,
+    ) -> SimulationResult {
+        SimulationResult {
+            names: self.names,
+            units: self.units,
+            times: self.times,
+            values: self.values,
+            terminated_at,
+            notes,
+            log,
+        }
+    }
+}
+
 /// The variables `options` record: those named, else every output.
 pub(crate) fn recorded<'a>(
     fmu: &'a Fmu,
@@ -333,8 +383,6 @@ pub(crate) fn initialize(
 pub fn simulate(fmu: &Fmu, options: &SimulationOptions) -> Result<SimulationResult> {
     let experiment = Experiment::resolve(fmu, options)?;
     let description = fmu.model_description();
-    let recorded = recorded(fmu, options)?;
-    let mut recorder = Recorder::new(&recorded)?;
     let co_simulation = description
         .co_simulation
         .as_ref()
@@ -353,15 +401,10 @@ pub fn simulate(fmu: &Fmu, options: &SimulationOptions) -> Result<SimulationResu
             experiment.point(schedule.steps, schedule)
         ));
     }
-    let capacity = usize::try_from(schedule.steps + 1)
-        .unwrap_or(usize::MAX)
-        .min(1 << 20);
-    let mut times = Vec::with_capacity(capacity);
-    let mut values = Vec::with_capacity(capacity.saturating_mul(recorded.len()));
+    let mut trace = Trace::new(fmu, options, schedule.steps)?;
     let mut terminated_at = None;
 
-    times.push(experiment.start);
-    recorder.record(&mut instance, &mut values)?;
+    trace.record(&mut instance, experiment.start)?;
     let mut t = experiment.start;
     for k in 1..=schedule.steps {
         let next = experiment.point(k, schedule);
@@ -370,18 +413,8 @@ pub fn simulate(fmu: &Fmu, options: &SimulationOptions) -> Result<SimulationResu
             break;
         }
         t = next;
-        times.push(t);
-        recorder.record(&mut instance, &mut values)?;
+        trace.record(&mut instance, t)?;
     }
     instance.terminate()?;
-
-    Ok(SimulationResult {
-        names: recorded.iter().map(|v| v.name.clone()).collect(),
-        units: recorded.iter().map(|v| v.unit.clone()).collect(),
-        times,
-        values,
-        terminated_at,
-        notes,
-        log: instance.log(),
-    })
+    Ok(trace.finish(terminated_at, notes, instance.log()))
 }

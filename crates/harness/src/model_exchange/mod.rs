@@ -33,7 +33,7 @@ use continuous::{End, Model};
 use super::backend::EventInfo;
 use super::error::{HarnessError, Result};
 use super::fmu::Fmu;
-use super::simulation::{self, Experiment, Recorder, SimulationOptions, SimulationResult};
+use super::simulation::{self, Experiment, SimulationOptions, SimulationResult, Trace};
 
 /// How far (relative to the output step) a time event may be from an output time and still be
 /// at it.
@@ -107,8 +107,6 @@ pub fn simulate(
     positive(me.solver_step, "solver step")?;
     positive(me.rtol, "rtol")?;
     positive(me.event_tolerance, "event tolerance")?;
-    let recorded = simulation::recorded(fmu, options)?;
-    let mut recorder = Recorder::new(&recorded)?;
     let identifier = fmu
         .model_description()
         .model_exchange
@@ -123,13 +121,8 @@ pub fn simulate(
     let nz = instance.number_of_event_indicators()?;
 
     let schedule = experiment.schedule(true);
-    let capacity = usize::try_from(schedule.steps + 1)
-        .unwrap_or(usize::MAX)
-        .min(1 << 20);
-    let mut times = Vec::with_capacity(capacity);
-    let mut values = Vec::with_capacity(capacity.saturating_mul(recorded.len()));
-    times.push(experiment.start);
-    recorder.record(&mut instance, &mut values)?;
+    let mut trace = Trace::new(fmu, options, schedule.steps)?;
+    trace.record(&mut instance, experiment.start)?;
 
     let step = match me.solver {
         SolverKind::Euler => Some(me.solver_step.unwrap_or(experiment.step)),
@@ -169,8 +162,7 @@ pub fn simulate(
         let event = match end {
             End::Reached => {
                 if at_output {
-                    times.push(output);
-                    recorder.record(&mut *model.instance, &mut values)?;
+                    trace.record(&mut *model.instance, output)?;
                     k += 1;
                 }
                 // No event at the stop time: the run ends there.
@@ -210,15 +202,7 @@ pub fn simulate(
     instance.terminate()?;
 
     Ok(ModelExchangeResult {
-        result: SimulationResult {
-            names: recorded.iter().map(|v| v.name.clone()).collect(),
-            units: recorded.iter().map(|v| v.unit.clone()).collect(),
-            times,
-            values,
-            terminated_at,
-            notes: Vec::new(),
-            log: instance.log(),
-        },
+        result: trace.finish(terminated_at, Vec::new(), instance.log()),
         statistics,
     })
 }
