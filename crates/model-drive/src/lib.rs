@@ -964,6 +964,15 @@ impl Drive {
 /// setpoint and its velocity feed-forward.
 const INTERPOLATED: [prrr_fmi_export::variables::Var<f64>; 2] = [vr::POSITION_REF, vr::VELOCITY_FF];
 
+/// The drive's inputs (the knowns of its directional derivatives besides the states).
+const INPUTS: [prrr_fmi_export::variables::Var<f64>; 5] = [
+    vr::POSITION_REF,
+    vr::VELOCITY_FF,
+    vr::LOAD_TORQUE,
+    vr::TORQUE_FF,
+    vr::ACCELERATION_FF,
+];
+
 impl Model for Drive {
     fn initialize(&mut self, v: &mut Values, log: &Logger) -> Result<(), ModelError> {
         let p = Params::read(v);
@@ -1089,15 +1098,7 @@ impl Model for Drive {
         if let Some(p) = self.state_partial(v, unknown, known) {
             return Some(p);
         }
-        let is_input = [
-            vr::POSITION_REF,
-            vr::VELOCITY_FF,
-            vr::LOAD_TORQUE,
-            vr::TORQUE_FF,
-            vr::ACCELERATION_FF,
-        ]
-        .iter()
-        .any(|i| *i == known);
+        let is_input = INPUTS.iter().any(|i| *i == known);
         let continuous_output = [
             vr::POSITION_MEAS,
             vr::POSITION,

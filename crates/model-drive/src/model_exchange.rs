@@ -25,7 +25,7 @@ use prrr_fmi_export::model::{ContinuousState, EventUpdate, ModelExchange, StateD
 use prrr_fmi_export::variables::ValueRef;
 use prrr_fmi_export::{ModelError, Values};
 
-use super::{acceleration, count_of, floor, tanh, vr, Drive, Inputs, Params};
+use super::{acceleration, count_of, floor, tanh, vr, Drive, Inputs, Params, INPUTS};
 
 /// What each derivative depends on directly: ṗ on ω; ω̇ on ω, τ and load_torque; τ̇ on τ
 /// (its reference is a discrete state).
@@ -104,17 +104,15 @@ impl Drive {
         }
     }
 
+    /// The parameters in force: those of the last step, or read from `values` before any.
+    fn current_params(&self, v: &Values) -> Params {
+        self.params.map_or_else(|| Params::read(v), |(p, _)| p)
+    }
+
     /// The derivatives and event indicators at the current state (written in both interfaces;
     /// Co-Simulation's are those of its last grid point), and the tick count.
     pub(super) fn write_exchange(&self, v: &mut Values) {
-        let read;
-        let p = match &self.params {
-            Some((p, _)) => p,
-            None => {
-                read = Params::read(v);
-                &read
-            }
-        };
+        let p = &self.current_params(v);
         let load = v.get(vr::LOAD_TORQUE);
         v.set(vr::DER_MOTOR_POSITION, self.velocity);
         v.set(
@@ -170,40 +168,21 @@ impl Drive {
             vr::TORQUE.vr(),
             vr::LOAD_TORQUE.vr(),
         );
-        let states = [p_, w, tau];
-        let inputs = [
-            vr::POSITION_REF.vr(),
-            vr::VELOCITY_FF.vr(),
-            load,
-            vr::TORQUE_FF.vr(),
-            vr::ACCELERATION_FF.vr(),
-        ];
-        let derivatives = [
-            vr::DER_MOTOR_POSITION.vr(),
-            vr::DER_VELOCITY.vr(),
-            vr::DER_TORQUE.vr(),
-        ];
-        let known_state = states.contains(&known);
-        if derivatives.contains(&unknown) {
+        let states = INTERFACE.continuous_states;
+        let known_state = states.iter().any(|s| s.state == known);
+        if states.iter().any(|s| s.derivative == unknown) {
             // W.r.t. parameters: not provided.
-            if !(known_state || inputs.contains(&known)) {
+            if !(known_state || INPUTS.iter().any(|i| *i == known)) {
                 return None;
             }
         } else if !known_state {
             return None;
         }
-        let read;
-        let params = match &self.params {
-            Some((params, _)) => params,
-            None => {
-                read = Params::read(v);
-                &read
-            }
-        };
+        let params = self.current_params(v);
         let one = |yes: bool| if yes { 1.0 } else { 0.0 };
-        Some(if unknown == derivatives[0] {
+        Some(if unknown == vr::DER_MOTOR_POSITION.vr() {
             one(known == w)
-        } else if unknown == derivatives[1] {
+        } else if unknown == vr::DER_VELOCITY.vr() {
             if known == w {
                 let th = tanh(self.velocity * params.inv_coulomb_velocity);
                 let slope = params.coulomb * (1.0 - th * th) * params.inv_coulomb_velocity;
@@ -215,7 +194,7 @@ impl Drive {
             } else {
                 0.0
             }
-        } else if unknown == derivatives[2] {
+        } else if unknown == vr::DER_TORQUE.vr() {
             if known == tau {
                 -params.inv_current_time_constant
             } else {
