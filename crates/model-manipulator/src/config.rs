@@ -59,6 +59,11 @@ fn refuse(message: String) -> ModelError {
 }
 
 impl Config {
+    /// Trajectory mode's in-position handshake is on: measured joints, and waiting for them.
+    pub fn waits_in_position(&self) -> bool {
+        self.use_measured && self.wait_in_position
+    }
+
     /// Reads and validates the parameters.
     pub fn read(v: &Values) -> Result<Self, ModelError> {
         let operating_mode = match v.get(vr::OPERATING_MODE) {

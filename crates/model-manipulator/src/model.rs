@@ -983,7 +983,7 @@ impl Model for Manipulator {
         let follow = matches!(ready.schedule, Schedule::Follow);
         let c = &ready.config;
         if let Schedule::Timeline(timeline) = &ready.schedule {
-            if c.use_measured && c.wait_in_position {
+            if c.waits_in_position() {
                 let released = self.handshake.step(
                     timeline,
                     t - self.start_time,

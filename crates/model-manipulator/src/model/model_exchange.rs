@@ -207,14 +207,11 @@ impl Manipulator {
     /// the measured joints are in position (checked at once, then every `in_position_poll`)
     /// or after `in_position_timeout`. Returns the poll interval while it holds.
     fn handshake_event(&mut self, v: &mut Values, t: f64, log: &Logger) -> Option<f64> {
-        let Some(Ready {
-            config,
-            schedule: Schedule::Timeline(_),
-        }) = &self.ready
-        else {
-            return None;
-        };
-        if !(config.use_measured && config.wait_in_position) {
+        let waits = matches!(
+            &self.ready,
+            Some(Ready { config, schedule: Schedule::Timeline(_) }) if config.waits_in_position()
+        );
+        if !waits {
             return None;
         }
         // The setpoints at t on the current clock: what the joints must reach.
